@@ -1,0 +1,14 @@
+# Every third-party library Sortie uses, found in one place. Each comes from a Debian
+# package listed in deploy/packages.txt; a later component adds its line here and there.
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)          # libeigen3-dev
+find_package(PkgConfig REQUIRED)                     # pkg-config
+# GeographicLib's CMake module lives outside CMake's default module path on Debian;
+# its pkg-config file is on the default search path, so use that.
+pkg_check_modules(GeographicLib REQUIRED IMPORTED_TARGET geographiclib>=2.0)  # libgeographiclib-dev
+find_package(fmt REQUIRED)                           # libfmt-dev
+find_package(spdlog REQUIRED)                        # libspdlog-dev
+find_package(CLI11 REQUIRED)                         # libcli11-dev
+find_package(GTest REQUIRED)                         # libgtest-dev, libgmock-dev
+find_package(benchmark REQUIRED)                     # libbenchmark-dev
+find_program(SORTIE_GNUPLOT gnuplot)                 # gnuplot-nox (figures; optional at build time)

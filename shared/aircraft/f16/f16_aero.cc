@@ -1,0 +1,64 @@
+#include "shared/aircraft/f16/f16_aero.h"
+
+#include <cmath>
+
+namespace sortie::aircraft {
+namespace {
+
+// The elevator deflection at which the tabulated CZ increment cz_el applies.
+constexpr double kCzElevatorNormDeg = 25.0;
+
+}  // namespace
+
+std::uint64_t F16EnvelopeFlags(double alpha_deg, double beta_deg) {
+  std::uint64_t flags = 0;
+  if (alpha_deg < kAlphaAxisDeg.Min()) flags |= kAlphaBelowTables;
+  if (alpha_deg > kAlphaAxisDeg.Max()) flags |= kAlphaAboveTables;
+  if (std::fabs(beta_deg) > kAbsBetaAxisDeg.Max()) flags |= kBetaBeyondTables;
+  return flags;
+}
+
+F16Coefficients F16AeroCoefficients(const F16Model& model, const F16AeroInput& in) {
+  const F16AeroTables& t = model.data.aero;
+  const F16AeroConstants& k = model.data.aero_constants;
+  const F16MassData& m = model.data.mass;
+
+  // Locate each independent variable once; the tables on one axis share its position.
+  const tables::AxisPosition alpha = tables::Locate(kAlphaAxisDeg, in.alpha_deg);
+  const tables::AxisPosition elevator = tables::Locate(kElevatorAxisDeg, in.elevator_deg);
+  const tables::AxisPosition abs_beta = tables::Locate(kAbsBetaAxisDeg, std::fabs(in.beta_deg));
+  const tables::AxisPosition beta = tables::Locate(kBetaAxisDeg, in.beta_deg);
+  // Cl0 and Cn0 are tabulated for positive beta and odd in beta (sign(0) = +1, as in
+  // the reference; both are zero there anyway).
+  const double beta_sign = in.beta_deg < 0.0 ? -1.0 : 1.0;
+
+  const double da = in.aileron_deg / k.aileron_norm_deg;
+  const double dr = in.rudder_deg / k.rudder_norm_deg;
+  const double beta_ratio = in.beta_deg / k.cz_beta_scale_deg;
+
+  F16Coefficients c;
+  c.cx = t.cx.At(alpha, elevator);
+  c.cy = k.cy_beta_per_deg * in.beta_deg + k.cy_aileron * da + k.cy_rudder * dr;
+  c.cz = t.cz.At(alpha) * (1.0 - beta_ratio * beta_ratio) + k.cz_elevator * (in.elevator_deg / kCzElevatorNormDeg);
+  c.cl = t.cl.At(alpha, abs_beta) * beta_sign + t.dlda.At(alpha, beta) * da + t.dldr.At(alpha, beta) * dr;
+  c.cm = t.cm.At(alpha, elevator);
+  c.cn = t.cn.At(alpha, abs_beta) * beta_sign + t.dnda.At(alpha, beta) * da + t.dndr.At(alpha, beta) * dr;
+
+  // Rate damping with the non-dimensional rates.
+  const auto d = t.damping.AllAt(alpha);
+  const double half_per_v = 0.5 / in.airspeed_mps;
+  const double b2v = model.span_m * half_per_v;
+  const double cq = model.chord_m * in.q_radps * half_per_v;
+  c.cx += cq * d[kCXq];
+  c.cy += b2v * (d[kCYr] * in.r_radps + d[kCYp] * in.p_radps);
+  c.cz += cq * d[kCZq];
+  c.cl += b2v * (d[kClr] * in.r_radps + d[kClp] * in.p_radps);
+  // Moment transfer from the tables' reference point to the c.g., with the totals of
+  // CZ and CY (damping included), exactly as the reference orders it.
+  c.cm += cq * d[kCmq] + c.cz * (m.xcg_ref - model.xcg);
+  c.cn += b2v * (d[kCnr] * in.r_radps + d[kCnp] * in.p_radps) -
+          c.cy * (m.xcg_ref - model.xcg) * model.chord_m / model.span_m;
+  return c;
+}
+
+}  // namespace sortie::aircraft

@@ -1,0 +1,43 @@
+// The flight-path (wind-axis) description of a rigid-body state, as the F-16 paper
+// formulates its equations: airspeed V, angle of attack alpha, sideslip beta, heading
+// chi, flight-path angle gamma and velocity roll mu. Sortie integrates body velocity and
+// a quaternion instead; these functions recover the paper's variables exactly. Pure;
+// any thread may call them. There is no wind yet, so air- and ground-relative agree.
+#pragma once
+
+#include "shared/dynamics/rigid_body.h"
+
+namespace sortie::dynamics {
+
+// Below this airspeed alpha and beta are taken as zero: the air-relative direction is
+// undefined for a body at rest.
+inline constexpr double kMinimumAirspeedMps = 1e-6;
+
+struct AirAngles {
+  double airspeed_mps = 0.0;  // V = |v_body|
+  double alpha_rad = 0.0;     // atan2(w, u)
+  double beta_rad = 0.0;      // asin(v / V)
+};
+
+struct FlightPath {
+  AirAngles air;
+  double heading_rad = 0.0;            // chi: azimuth of the velocity, from north, (-pi, pi]
+  double flight_path_angle_rad = 0.0;  // gamma: climb angle of the velocity
+  double velocity_roll_rad = 0.0;      // mu: bank of the wind axes about the velocity
+};
+
+AirAngles AirAnglesOf(const math::Vec3& velocity_body_mps);
+
+// Rates of V, alpha and beta for body velocity v and body acceleration v_dot (the
+// wind-axis force equations in body form). Pre: u^2 + w^2 > 0.
+struct AirAngleRates {
+  double airspeed_mps2 = 0.0;
+  double alpha_radps = 0.0;
+  double beta_radps = 0.0;
+};
+AirAngleRates AirAngleRatesOf(const math::Vec3& velocity_body_mps,
+                              const math::Vec3& acceleration_body_mps2);
+
+FlightPath FlightPathOf(const RigidBodyState& x);
+
+}  // namespace sortie::dynamics

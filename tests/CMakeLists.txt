@@ -1,7 +1,35 @@
 # The test suite mirrors the source tree; one GoogleTest executable per component.
 
-sortie_add_test(f16_test
+sortie_add_test(math_test
   SOURCES
-    shared/aircraft/f16/f16_textbook_test.cc
-    shared/aircraft/f16/f16_trim_test.cc
+    shared/math/rotation_test.cc
+    shared/math/newton_test.cc
+    shared/math/units_test.cc
   LIBS sortie_core)
+
+sortie_add_test(geodesy_test
+  SOURCES shared/geodesy/range_origin_test.cc
+  LIBS sortie_core)
+
+sortie_add_test(atmosphere_test
+  SOURCES
+    shared/atmosphere/us_standard_1976_test.cc
+    shared/atmosphere/tp1538_test.cc
+  LIBS sortie_core)
+
+sortie_add_test(tables_test
+  SOURCES
+    shared/tables/lookup_test.cc
+    shared/tables/csv_table_test.cc
+  LIBS sortie_core)
+# The look-up's float-to-int conversion must stay defined for NaN and huge inputs;
+# GCC's -fsanitize=undefined leaves that check out, so ask for it here.
+if("undefined" IN_LIST SORTIE_SANITIZERS)
+  target_compile_options(tables_test PRIVATE -fsanitize=float-cast-overflow)
+endif()
+
+# Every header under shared/ compiles on its own (part of the default build).
+include("${CMAKE_CURRENT_LIST_DIR}/HeaderCheck.cmake")
+
+# The flight model, dynamics, tools and benchmarks.
+include(${CMAKE_CURRENT_SOURCE_DIR}/flight_tests.cmake)

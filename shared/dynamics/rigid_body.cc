@@ -41,7 +41,7 @@ RigidBodyState Advanced(const RigidBodyState& x, const RigidBodyRate& rate, doub
 void NormaliseAttitude(RigidBodyState& x) { x.q_ned_from_body.normalize(); }
 
 math::Mat3 NedFromBody(const RigidBodyState& x) {
-  return x.q_ned_from_body.normalized().toRotationMatrix();
+  return x.q_ned_from_body.toRotationMatrix();
 }
 
 RigidBodyRate RigidBodyDerivative(const MassProperties& mass, const RigidBodyState& x,

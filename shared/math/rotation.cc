@@ -1,6 +1,5 @@
 #include "shared/math/rotation.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace sortie::math {
@@ -25,18 +24,16 @@ Mat3 RotationFromEuler(const EulerZyx& euler) {
 
 EulerZyx EulerFromRotation(const Mat3& r) {
   EulerZyx e;
-  // r(2,0) = -sin(pitch); clamp guards asin against rounding just beyond +-1.
-  const double sin_pitch = std::clamp(-r(2, 0), -1.0, 1.0);
-  e.pitch_rad = std::asin(sin_pitch);
+  // Pitch from atan2, not asin(-r(2,0)): asin loses half the digits near +-pi/2.
+  const double cos_pitch = std::hypot(r(2, 1), r(2, 2));
+  e.pitch_rad = std::atan2(-r(2, 0), cos_pitch);
   // cos(pitch) vanishes at gimbal lock; there roll and yaw are not separable.
   constexpr double kGimbalLockCos = 1e-12;
-  if (std::hypot(r(2, 1), r(2, 2)) > kGimbalLockCos) {
-    e.roll_rad = std::atan2(r(2, 1), r(2, 2));
-    e.yaw_rad = std::atan2(r(1, 0), r(0, 0));
-  } else {
-    e.roll_rad = 0.0;
-    e.yaw_rad = std::atan2(-r(0, 1), r(1, 1));
-  }
+  e.roll_rad = cos_pitch > kGimbalLockCos ? std::atan2(r(2, 1), r(2, 2)) : 0.0;
+  // Yaw from the top two rows with that roll taken out, so the angles reproduce r even
+  // near gimbal lock, where roll (from two tiny elements) carries large rounding error.
+  const double sr = std::sin(e.roll_rad), cr = std::cos(e.roll_rad);
+  e.yaw_rad = std::atan2(sr * r(0, 2) - cr * r(0, 1), cr * r(1, 1) - sr * r(1, 2));
   return e;
 }
 

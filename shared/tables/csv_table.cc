@@ -60,7 +60,9 @@ std::expected<double, std::string> ParseNumber(std::string_view field) {
   if (field.empty()) return std::unexpected(std::string("an empty field"));
   const char* begin = field.data();
   const char* end = begin + field.size();
-  if (*begin == '+') ++begin;  // from_chars does not accept a leading plus
+  // from_chars does not accept a leading plus, so skip one; but not before a minus, or
+  // "+-1" would parse as -1.
+  if (*begin == '+' && !(end - begin > 1 && begin[1] == '-')) ++begin;
   double value = 0.0;
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   if (ec != std::errc() || ptr != end || !std::isfinite(value))

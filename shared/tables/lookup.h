@@ -10,17 +10,28 @@
 // Clamping k (not s) is what makes values beyond the table extrapolate the last segment.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <cstddef>
 
 namespace sortie::tables {
 
-// Breakpoints x_k = k * step for k = first_index..last_index (at least two).
+// Breakpoints x_k = k * step for k = first_index..last_index. The rule needs at least
+// three: with two, a value below the first would pick a neighbour outside the table.
 struct UniformAxis {
   double step = 1.0;
   int first_index = 0;
   int last_index = 1;
+  // 1 / step. The reference scales by a constant (0.2 * alpha, 0.1 * beta, 1e-4 * h) for
+  // most axes, which is this product; a multiply is also several times cheaper than
+  // a divide on the 1 kHz path.
+  double per_step = 1.0;
+
+  constexpr UniformAxis() = default;
+  constexpr UniformAxis(double step_value, int first, int last)
+      : step(step_value), first_index(first), last_index(last), per_step(1.0 / step_value) {}
 
   constexpr int Count() const { return last_index - first_index + 1; }
   constexpr double Breakpoint(int storage_index) const {
@@ -41,10 +52,12 @@ struct AxisPosition {
 // Locates x on the axis by the reference's rule (see the file comment). A NaN x gives a
 // NaN weight (and so a NaN result) without undefined behaviour.
 inline AxisPosition Locate(const UniformAxis& axis, double x) {
-  const double s = x / axis.step;
-  // Truncating a clamped copy keeps the int conversion defined for huge or NaN s; the
-  // index clamp below makes the result the same as truncating s itself.
-  const double bounded = std::fmax(axis.first_index, std::fmin(s, axis.last_index));
+  assert(axis.last_index - axis.first_index >= 2);
+  const double s = x * axis.per_step;
+  // Truncating a clamped copy keeps the int conversion defined for huge or NaN s (NaN
+  // maps to the first index); the index clamp below makes the result the same as
+  // truncating s itself. std::min/max compile to single instructions, fmin/fmax do not.
+  const double bounded = std::max<double>(axis.first_index, std::min<double>(s, axis.last_index));
   int k = static_cast<int>(bounded);
   if (k <= axis.first_index) k = axis.first_index + 1;
   if (k >= axis.last_index) k = axis.last_index - 1;

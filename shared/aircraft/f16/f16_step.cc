@@ -138,8 +138,12 @@ std::expected<void, Fault> StepF16(const F16Model& model, const F16Controls& con
   if (auto ok = ValidateF16Controls(model, controls); !ok) return ok;
   if (auto ok = ValidateF16State(state); !ok) return ok;
 
+  // Validation admits a quaternion within 1e-6 of unit length (e.g. one set from outside);
+  // the stages need it unit to rounding.
+  F16State start = state;
+  dynamics::NormaliseAttitude(start.body);
   std::uint64_t flags = 0;
-  F16State next = dynamics::Rk4Step(state, dt_s, [&](const F16State& x) {
+  F16State next = dynamics::Rk4Step(start, dt_s, [&](const F16State& x) {
     return F16Derivative(model, x, controls, flags);
   });
   dynamics::NormaliseAttitude(next.body);

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Quick start, command 2 (and what CI runs): install what is missing, then build and run
+# the whole test suite twice: under AddressSanitizer and UBSan (dev preset), and
+# optimised with warnings as errors (release preset).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$root"
+
+./deploy/setup.sh
+jobs=$(nproc 2>/dev/null || echo 2)
+
+for preset in dev release; do
+  echo "== $preset: configure, build, test"
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" -j "$jobs"
+  ctest --preset "$preset" -j "$jobs"
+done

@@ -16,7 +16,10 @@ AirData Tp1538AirData(const Tp1538Constants& c, double airspeed_mps, double alti
   const double tfac = std::max(1.0 - c.temperature_slope_per_ft * h_ft, kTfacFloor);
   const double t_r =
       h_ft >= c.stratosphere_altitude_ft ? c.stratosphere_temperature_r : c.sea_level_temperature_r * tfac;
-  const double rho = c.sea_level_density_slug_ft3 * std::pow(tfac, c.density_exponent);
+  // tfac^exponent as exp(exponent log tfac): equal to pow within an ulp or two (far
+  // below the printed precision of anything the model is checked against) and about
+  // half its cost, which matters four times per aircraft per millisecond.
+  const double rho = c.sea_level_density_slug_ft3 * std::exp(c.density_exponent * std::log(tfac));
   const double a_fps = std::sqrt(c.gamma * c.gas_constant_ft_lbf_slug_r * t_r);
 
   AirData out;

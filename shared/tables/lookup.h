@@ -108,4 +108,44 @@ struct Table2D {
   }
 };
 
+// Several 2-D tables on the same two axes, stored interleaved: every cell holds one
+// value per table. One look-up then serves all of them with one set of indices, over
+// contiguous memory the compiler can process two values at a time. Each channel's
+// arithmetic is exactly Table2D::At's, so the results are bit-identical.
+template <int kRows, int kColumns, int kChannels>
+struct PackedTable2D {
+  using Values = std::array<double, kChannels>;
+  UniformAxis row_axis;
+  UniformAxis column_axis;
+  std::array<std::array<Values, kColumns>, kRows> values{};  // [row][column][channel]
+
+  Values At(const AxisPosition& row, const AxisPosition& column) const {
+    const Values& nn = values[row.near][column.near];
+    const Values& fn = values[row.far][column.near];
+    const Values& nf = values[row.near][column.far];
+    const Values& ff = values[row.far][column.far];
+    Values out;
+    for (int k = 0; k < kChannels; ++k) {
+      const double v = Blend(nn[k], fn[k], row.weight);
+      const double w = Blend(nf[k], ff[k], row.weight);
+      out[k] = Blend(v, w, column.weight);
+    }
+    return out;
+  }
+};
+
+// Interleaves tables that share both axes. Pre: every table has the first's axes.
+template <int kRows, int kColumns, class... Tables>
+PackedTable2D<kRows, kColumns, sizeof...(Tables) + 1> Pack(const Table2D<kRows, kColumns>& first,
+                                                           const Tables&... rest) {
+  PackedTable2D<kRows, kColumns, sizeof...(Tables) + 1> packed;
+  packed.row_axis = first.row_axis;
+  packed.column_axis = first.column_axis;
+  const std::array<const Table2D<kRows, kColumns>*, sizeof...(Tables) + 1> sources = {&first, &rest...};
+  for (int r = 0; r < kRows; ++r)
+    for (int c = 0; c < kColumns; ++c)
+      for (size_t k = 0; k < sources.size(); ++k) packed.values[r][c][k] = sources[k]->values[r][c];
+  return packed;
+}
+
 }  // namespace sortie::tables

@@ -19,12 +19,28 @@ enum F16EnvelopeFlag : std::uint64_t {
   kBetaBeyondTables = 1u << 2,  // |beta| > 30 deg
 };
 
+// The terms of the build-up that depend only on the surface positions. Controls are
+// held constant through a step, so the step prepares these once for its four
+// evaluations.
+struct F16SurfaceTerms {
+  double elevator_deg = 0.0;              // positive trailing edge down
+  double aileron_deg = 0.0;               // positive gives left-wing-down roll
+  double rudder_deg = 0.0;                // positive trailing edge left
+  double aileron_norm = 0.0;              // aileron / 20 deg
+  double rudder_norm = 0.0;               // rudder / 30 deg
+  tables::AxisPosition elevator;          // on the elevator axis of CX0 and Cm0
+  double cy_surfaces = 0.0;               // 0.021 aileron/20 + 0.086 rudder/30
+  double cz_elevator = 0.0;               // -0.19 elevator/25
+};
+
+// Prepares the surface terms for surface positions in degrees.
+F16SurfaceTerms F16PrepareSurfaces(const F16Model& model, double elevator_deg, double aileron_deg,
+                                   double rudder_deg);
+
+// The flight condition the coefficients depend on besides the surfaces.
 struct F16AeroInput {
   double alpha_deg = 0.0;
   double beta_deg = 0.0;
-  double elevator_deg = 0.0;  // positive trailing edge down
-  double aileron_deg = 0.0;   // positive gives left-wing-down roll
-  double rudder_deg = 0.0;    // positive trailing edge left
   double p_radps = 0.0, q_radps = 0.0, r_radps = 0.0;
   double airspeed_mps = 0.0;  // for the non-dimensional rates; > 0
 };
@@ -36,7 +52,8 @@ struct F16Coefficients {
 };
 
 // The coefficient build-up (see shared/aircraft/f16/README.md for the equations).
-F16Coefficients F16AeroCoefficients(const F16Model& model, const F16AeroInput& in);
+F16Coefficients F16AeroCoefficients(const F16Model& model, const F16AeroInput& in,
+                                    const F16SurfaceTerms& surfaces);
 
 // The envelope flags of a flight condition.
 std::uint64_t F16EnvelopeFlags(double alpha_deg, double beta_deg);

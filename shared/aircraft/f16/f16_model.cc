@@ -18,6 +18,10 @@ std::expected<F16Model, Error> MakeF16Model(const F16Data& data, const F16Option
   model.data = data;
   model.constants = options.constants;
   model.xcg = options.xcg;
+  const F16AeroTables& aero = data.aero;
+  model.packed.by_alpha_elevator = tables::Pack(aero.cx, aero.cm);
+  model.packed.by_alpha_abs_beta = tables::Pack(aero.cl, aero.cn);
+  model.packed.by_alpha_beta = tables::Pack(aero.dlda, aero.dldr, aero.dnda, aero.dndr);
 
   model.gravity_mps2 = FeetToMetres(m.g_ft_s2);
   model.wing_area_m2 = m.wing_area_ft2 * kMetresPerFoot * kMetresPerFoot;

@@ -31,8 +31,20 @@ struct F16Options {
 inline constexpr double kF16MinXcg = 0.10;
 inline constexpr double kF16MaxXcg = 0.60;
 
+// The aerodynamic tables regrouped for the step: tables on the same axes interleaved,
+// so one look-up reads them all (see tables::PackedTable2D). Built from F16Data.
+struct F16PackedAero {
+  enum ElevatorChannel { kCx, kCm };
+  enum AbsBetaChannel { kCl, kCn };
+  enum BetaChannel { kDlda, kDldr, kDnda, kDndr };
+  tables::PackedTable2D<12, 5, 2> by_alpha_elevator;  // CX0, Cm0
+  tables::PackedTable2D<12, 7, 2> by_alpha_abs_beta;  // Cl0, Cn0
+  tables::PackedTable2D<12, 7, 4> by_alpha_beta;      // DLDA, DLDR, DNDA, DNDR
+};
+
 struct F16Model {
   F16Data data;  // tables and constants as loaded (reference units)
+  F16PackedAero packed;  // the same aerodynamic tables, regrouped for the step
   F16Constants constants = F16Constants::kExact;
   double xcg = 0.35;
 

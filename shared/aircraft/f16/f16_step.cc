@@ -1,5 +1,6 @@
 #include "shared/aircraft/f16/f16_step.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "shared/aircraft/f16/f16_engine.h"
@@ -23,7 +24,21 @@ F16State Advanced(const F16State& x, const F16Rate& rate, double h) {
   return out;
 }
 
+F16PreparedControls PrepareF16Controls(const F16Model& model, const F16Controls& u) {
+  F16PreparedControls p;
+  p.throttle = u.throttle;
+  p.power_command_percent = F16PowerCommandPercent(model.data.engine, u.throttle);
+  // Surfaces enter the tables in degrees.
+  p.surfaces = F16PrepareSurfaces(model, units::RadToDeg(u.elevator_rad), units::RadToDeg(u.aileron_rad),
+                                  units::RadToDeg(u.rudder_rad));
+  return p;
+}
+
 F16Evaluation EvaluateF16(const F16Model& model, const F16State& x, const F16Controls& u) {
+  return EvaluateF16(model, x, PrepareF16Controls(model, u));
+}
+
+F16Evaluation EvaluateF16(const F16Model& model, const F16State& x, const F16PreparedControls& u) {
   F16Evaluation e;
   const double rad_to_deg = model.deg_per_rad_air_angles;
 
@@ -38,23 +53,20 @@ F16Evaluation EvaluateF16(const F16Model& model, const F16State& x, const F16Con
   // 2. Atmosphere.
   e.air_data = atmosphere::Tp1538AirData(model.data.atmosphere, e.air.airspeed_mps, e.altitude_m);
 
-  // 3. Aerodynamics. Surfaces enter the tables in degrees.
+  // 3. Aerodynamics.
   const math::Vec3& w = x.body.omega_body_radps;
   F16AeroInput aero;
   aero.alpha_deg = alpha_deg;
   aero.beta_deg = beta_deg;
-  aero.elevator_deg = units::RadToDeg(u.elevator_rad);
-  aero.aileron_deg = units::RadToDeg(u.aileron_rad);
-  aero.rudder_deg = units::RadToDeg(u.rudder_rad);
   aero.p_radps = w.x();
   aero.q_radps = w.y();
   aero.r_radps = w.z();
-  aero.airspeed_mps = std::fmax(e.air.airspeed_mps, kF16DampingMinAirspeedMps);
-  e.coefficients = F16AeroCoefficients(model, aero);
+  aero.airspeed_mps = std::max(e.air.airspeed_mps, kF16DampingMinAirspeedMps);
+  e.coefficients = F16AeroCoefficients(model, aero, u.surfaces);
 
   // 4. Propulsion: the engine model works in ft and lbf, like its tables.
   const F16EngineData& engine = model.data.engine;
-  e.power_command_percent = F16PowerCommandPercent(engine, u.throttle);
+  e.power_command_percent = u.power_command_percent;
   e.rate.power_percent_per_s =
       F16PowerRatePercentPerS(engine, x.power_percent, e.power_command_percent);
   e.thrust_n = F16ThrustLbf(engine, x.power_percent, units::MetresToFeet(e.altitude_m), e.air_data.mach) *
@@ -67,9 +79,10 @@ F16Evaluation EvaluateF16(const F16Model& model, const F16State& x, const F16Con
   e.moment_body_nm = math::Vec3(qs * model.span_m * c.cl, qs * model.chord_m * c.cm,
                                 qs * model.span_m * c.cn);
   e.specific_force_body_mps2 = model.mass.inverse_mass_per_kg * e.force_body_n;
-  e.load_factor_g = math::Vec3(e.specific_force_body_mps2.x(), e.specific_force_body_mps2.y(),
-                               -e.specific_force_body_mps2.z()) /
-                    model.gravity_mps2;
+  // One division instead of three: this runs four times per step.
+  const double per_g = 1.0 / model.gravity_mps2;
+  e.load_factor_g = per_g * math::Vec3(e.specific_force_body_mps2.x(), e.specific_force_body_mps2.y(),
+                                       -e.specific_force_body_mps2.z());
 
   // 6. Rigid body.
   e.rate.body = dynamics::RigidBodyDerivative(model.mass, x.body, r_ned_from_body, e.force_body_n,
@@ -77,8 +90,8 @@ F16Evaluation EvaluateF16(const F16Model& model, const F16State& x, const F16Con
   return e;
 }
 
-F16Rate F16Derivative(const F16Model& model, const F16State& state, const F16Controls& controls,
-                      std::uint64_t& envelope_flags) {
+F16Rate F16Derivative(const F16Model& model, const F16State& state,
+                      const F16PreparedControls& controls, std::uint64_t& envelope_flags) {
   const F16Evaluation e = EvaluateF16(model, state, controls);
   envelope_flags |= e.envelope_flags;
   return e.rate;
@@ -142,9 +155,10 @@ std::expected<void, Fault> StepF16(const F16Model& model, const F16Controls& con
   // the stages need it unit to rounding.
   F16State start = state;
   dynamics::NormaliseAttitude(start.body);
+  const F16PreparedControls prepared = PrepareF16Controls(model, controls);
   std::uint64_t flags = 0;
   F16State next = dynamics::Rk4Step(start, dt_s, [&](const F16State& x) {
-    return F16Derivative(model, x, controls, flags);
+    return F16Derivative(model, x, prepared, flags);
   });
   dynamics::NormaliseAttitude(next.body);
   next.envelope_flags = flags;

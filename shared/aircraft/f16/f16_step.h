@@ -58,13 +58,24 @@ struct F16Evaluation {
   F16Rate rate;
 };
 
+// The controls as the stages use them, prepared once per step (they are constant
+// through it): surface terms of the aerodynamics and the commanded engine power.
+struct F16PreparedControls {
+  double throttle = 0.0;
+  double power_command_percent = 0.0;
+  F16SurfaceTerms surfaces;
+};
+F16PreparedControls PrepareF16Controls(const F16Model& model, const F16Controls& controls);
+
 // Evaluates the model. Pre: state and controls passed ValidateF16State/Controls.
+F16Evaluation EvaluateF16(const F16Model& model, const F16State& state,
+                          const F16PreparedControls& controls);
 F16Evaluation EvaluateF16(const F16Model& model, const F16State& state,
                           const F16Controls& controls);
 
 // The rate alone (what RK4 calls), also reporting the envelope flags of the point.
-F16Rate F16Derivative(const F16Model& model, const F16State& state, const F16Controls& controls,
-                      std::uint64_t& envelope_flags);
+F16Rate F16Derivative(const F16Model& model, const F16State& state,
+                      const F16PreparedControls& controls, std::uint64_t& envelope_flags);
 
 // Controls must be finite, with the throttle within 0..1 and every surface within its
 // deflection limit. Fails naming the first offending field.

@@ -435,5 +435,25 @@ TEST(Lookup, EveryRealF16TableReturnsItsFileValueAtEveryBreakpoint) {
   EXPECT_EQ(checked, static_cast<int>(kChecks.size()));
 }
 
+TEST(Lookup, PackedTablesAreBitIdenticalToTheirSources) {
+  // The step reads interleaved copies of the F-16 tables; they must give exactly what
+  // the separate tables give, including beyond the table ends.
+  const auto data = aircraft::LoadEmbeddedF16Data();
+  ASSERT_TRUE(data.has_value()) << data.error().message;
+  const auto& a = data->aero;
+  const auto packed = Pack(a.dlda, a.dldr, a.dnda, a.dndr);
+  std::mt19937_64 random(kSeed);
+  std::uniform_real_distribution<double> alpha(-20.0, 60.0), beta(-40.0, 40.0);
+  for (int i = 0; i < 2000; ++i) {
+    const AxisPosition row = Locate(kAlphaAxisDeg, alpha(random));
+    const AxisPosition column = Locate(kBetaAxisDeg, beta(random));
+    const auto values = packed.At(row, column);
+    EXPECT_EQ(values[0], a.dlda.At(row, column));
+    EXPECT_EQ(values[1], a.dldr.At(row, column));
+    EXPECT_EQ(values[2], a.dnda.At(row, column));
+    EXPECT_EQ(values[3], a.dndr.At(row, column));
+  }
+}
+
 }  // namespace
 }  // namespace sortie::tables

@@ -38,7 +38,12 @@ add_library(sortie_core STATIC
   aircraft/f16/f16_aero.cc
   aircraft/f16/f16_step.cc
   aircraft/f16/f16_textbook.cc
-  aircraft/f16/f16_trim.cc)
+  aircraft/f16/f16_trim.cc
+  aircraft/f16/f16_allocation.cc
+  aircraft/f16/f16_flight_control.cc
+  control/stick_shaping.cc
+  control/rate_loop.cc
+  control/actuator.cc)
 target_include_directories(sortie_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sortie_core PUBLIC Eigen3::Eigen PkgConfig::GeographicLib
                                   PRIVATE sortie_f16_data)

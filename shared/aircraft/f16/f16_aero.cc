@@ -3,12 +3,6 @@
 #include <cmath>
 
 namespace sortie::aircraft {
-namespace {
-
-// The elevator deflection at which the tabulated CZ increment cz_el applies.
-constexpr double kCzElevatorNormDeg = 25.0;
-
-}  // namespace
 
 std::uint64_t F16EnvelopeFlags(double alpha_deg, double beta_deg) {
   std::uint64_t flags = 0;
@@ -29,7 +23,7 @@ F16SurfaceTerms F16PrepareSurfaces(const F16Model& model, double elevator_deg, d
   t.rudder_norm = rudder_deg / k.rudder_norm_deg;
   t.elevator = tables::Locate(kElevatorAxisDeg, elevator_deg);
   t.cy_surfaces = k.cy_aileron * t.aileron_norm + k.cy_rudder * t.rudder_norm;
-  t.cz_elevator = k.cz_elevator * (elevator_deg / kCzElevatorNormDeg);
+  t.cz_elevator = k.cz_elevator * (elevator_deg / kF16CzElevatorNormDeg);
   return t;
 }
 

@@ -38,6 +38,9 @@ F16SurfaceTerms F16PrepareSurfaces(const F16Model& model, double elevator_deg, d
                                    double rudder_deg);
 
 // The flight condition the coefficients depend on besides the surfaces.
+// The elevator deflection at which the tabulated CZ increment cz_el applies.
+inline constexpr double kF16CzElevatorNormDeg = 25.0;
+
 struct F16AeroInput {
   double alpha_deg = 0.0;
   double beta_deg = 0.0;

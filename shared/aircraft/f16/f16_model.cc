@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "shared/aircraft/f16/f16_flight_control.h"
+#include "shared/dynamics/rk4.h"
 #include "shared/math/units.h"
 
 namespace sortie::aircraft {
@@ -54,6 +56,15 @@ std::expected<F16Model, Error> MakeF16Model(const F16Data& data, const F16Option
         -mass.inertia_kg_m2(0, 2));
     model.deg_per_rad_air_angles = kDegreesPerRadian;
   }
+
+  model.stick_shaping = F16StickShaping();
+  model.rate_loop = control::MakeRateLoop(F16RateLoopGains(), dynamics::kStepSeconds);
+  const F16ActuatorData& act = data.actuators;
+  const double rates_deg_s[3] = {act.elevator_rate_max_deg_s, act.aileron_rate_max_deg_s, act.rudder_rate_max_deg_s};
+  const double limits_rad[3] = {model.elevator_max_rad, model.aileron_max_rad, model.rudder_max_rad};
+  for (int i = 0; i < 3; ++i)
+    model.actuators[i] = control::MakeActuatorStep(
+        {act.time_constant_s, DegToRad(rates_deg_s[i]), limits_rad[i]}, dynamics::kStepSeconds);
   return model;
 }
 

@@ -5,8 +5,13 @@
 
 #include <expected>
 
+#include <array>
+
 #include "shared/aircraft/f16/f16_data.h"
 #include "shared/common/error.h"
+#include "shared/control/actuator.h"
+#include "shared/control/rate_loop.h"
+#include "shared/control/stick_shaping.h"
 #include "shared/dynamics/rigid_body.h"
 
 namespace sortie::aircraft {
@@ -59,6 +64,11 @@ struct F16Model {
   double elevator_max_rad = 0.0;
   double aileron_max_rad = 0.0;
   double rudder_max_rad = 0.0;
+
+  // Flight control, prepared for the 1 ms step (see f16_flight_control.h).
+  control::StickShaping stick_shaping;
+  control::RateLoop rate_loop;
+  std::array<control::ActuatorStep, 3> actuators{};  // elevator, aileron, rudder
 };
 
 // Builds a model from loaded data. Fails if xcg is outside [kF16MinXcg, kF16MaxXcg] or

@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "shared/dynamics/rigid_body.h"
+#include "shared/math/types.h"
 
 namespace sortie::aircraft {
 
@@ -23,12 +24,22 @@ struct F16Controls {
 };
 
 struct F16State {
-  // --- Integrated: written by the integration stage; needed to reproduce the future.
+  // --- Integrated by RK4 (the airframe); needed to reproduce the future.
   dynamics::RigidBodyState body;
   double power_percent = 0.0;  // engine power state: 0 idle, 50 military, 100 max afterburner
 
-  // --- Derived: written by the aerodynamics stage during the last step; recomputable.
+  // --- Advanced once per step by the flight-control stage; needed to reproduce the
+  // future. Surface positions are the actuators' outputs: when the aircraft flies
+  // through TickF16 they, not the commands, drive the model.
+  math::Vec3 surface_rad = math::Vec3::Zero();               // (elevator, aileron, rudder) positions
+  math::Vec3 rate_reference_radps = math::Vec3::Zero();      // rate loop's reference model output
+  math::Vec3 rate_error_integral_rad = math::Vec3::Zero();   // rate loop's PI integral
+
+  // --- Derived: written by the last step; recomputable, not needed for the future.
+  math::Vec3 rate_command_radps = math::Vec3::Zero();        // pilot's rate command (p, q, r)
+  math::Vec3 surface_command_rad = math::Vec3::Zero();       // allocation's output, before the actuators
   std::uint64_t envelope_flags = 0;  // F16EnvelopeFlag bits raised in any RK4 stage
+  std::uint64_t control_flags = 0;   // F16ControlFlag bits of the last flight-control stage
 };
 
 enum class FieldRole { kIntegrated, kDerived };
@@ -42,7 +53,13 @@ void VisitF16State(State& s, Visit&& visit) {
   visit(std::string_view("q_ned_from_body"), s.body.q_ned_from_body, FieldRole::kIntegrated);
   visit(std::string_view("omega_body_radps"), s.body.omega_body_radps, FieldRole::kIntegrated);
   visit(std::string_view("power_percent"), s.power_percent, FieldRole::kIntegrated);
+  visit(std::string_view("surface_rad"), s.surface_rad, FieldRole::kIntegrated);
+  visit(std::string_view("rate_reference_radps"), s.rate_reference_radps, FieldRole::kIntegrated);
+  visit(std::string_view("rate_error_integral_rad"), s.rate_error_integral_rad, FieldRole::kIntegrated);
+  visit(std::string_view("rate_command_radps"), s.rate_command_radps, FieldRole::kDerived);
+  visit(std::string_view("surface_command_rad"), s.surface_command_rad, FieldRole::kDerived);
   visit(std::string_view("envelope_flags"), s.envelope_flags, FieldRole::kDerived);
+  visit(std::string_view("control_flags"), s.control_flags, FieldRole::kDerived);
 }
 
 }  // namespace sortie::aircraft

@@ -2,6 +2,8 @@
 add_library(sortie_sim_cli STATIC
   quantity.cc
   control_schedule.cc
+  maneuver.cc
+  maneuver_report.cc
   commands.cc)
 target_link_libraries(sortie_sim_cli PUBLIC sortie_core fmt::fmt)
 

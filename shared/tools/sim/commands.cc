@@ -10,12 +10,15 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include "shared/aircraft/f16/f16_flight_control.h"
 #include "shared/aircraft/f16/f16_step.h"
 #include "shared/dynamics/flight_path.h"
 #include "shared/dynamics/rk4.h"
 #include "shared/math/rotation.h"
 #include "shared/math/units.h"
 #include "shared/tools/sim/control_schedule.h"
+#include "shared/tools/sim/maneuver.h"
+#include "shared/tools/sim/maneuver_report.h"
 
 namespace sortie::tools {
 namespace {
@@ -123,30 +126,38 @@ CommandResult RunDerivatives(const DerivativesCommand& command, std::ostream& ou
 namespace {
 
 // One trajectory row's columns, in either unit system.
-void WriteHeader(std::ostream& csv, bool textbook) {
+void WriteHeader(std::ostream& csv, bool textbook, bool actuators) {
+  const char* commands = actuators ? ",elevator_cmd_deg,aileron_cmd_deg,rudder_cmd_deg\n" : "\n";
   if (textbook) {
     csv << "time_s,VT,alpha,beta,phi,theta,psi,p,q,r,north,east,alt,power,"
-           "throttle,elevator_deg,aileron_deg,rudder_deg,mach,qbar_psf,nz_g,thrust_lbf,envelope_flags\n";
+           "throttle,elevator_deg,aileron_deg,rudder_deg,mach,qbar_psf,nz_g,thrust_lbf,envelope_flags"
+        << commands;
   } else {
     csv << "time_s,north_m,east_m,down_m,u_mps,v_mps,w_mps,qw,qx,qy,qz,p_radps,q_radps,r_radps,power_percent,"
            "throttle,elevator_deg,aileron_deg,rudder_deg,"
            "airspeed_mps,alpha_deg,beta_deg,roll_deg,pitch_deg,yaw_deg,"
            "heading_deg,flight_path_deg,velocity_roll_deg,altitude_m,mach,qbar_pa,nx_g,ny_g,nz_g,thrust_n,"
-           "envelope_flags\n";
+           "envelope_flags"
+        << commands;
   }
 }
 
+// `u` is what drives the model; `commanded` (with --actuators) what the actuators were told.
 void WriteRow(std::ostream& csv, bool textbook, double t, const F16Model& model, const aircraft::F16State& s,
-              const aircraft::F16Controls& u) {
+              const aircraft::F16Controls& u, const aircraft::F16Controls* commanded) {
+  std::string tail = "\n";
+  if (commanded)
+    tail = fmt::format(",{:.6g},{:.6g},{:.6g}\n", RadToDeg(commanded->elevator_rad), RadToDeg(commanded->aileron_rad),
+                       RadToDeg(commanded->rudder_rad));
   const aircraft::F16Evaluation e = aircraft::EvaluateF16(model, s, u);
   const aircraft::TextbookControls tu = aircraft::TextbookFromControls(u);
   if (textbook) {
     const aircraft::TextbookVector x = aircraft::TextbookFromState(s);
     fmt::print(csv, "{:.3f}", t);
     for (double v : x) fmt::print(csv, ",{:.10g}", v);
-    fmt::print(csv, ",{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", tu.throttle, tu.elevator_deg,
+    fmt::print(csv, ",{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}{}", tu.throttle, tu.elevator_deg,
                tu.aileron_deg, tu.rudder_deg, e.air_data.mach, e.air_data.dynamic_pressure_pa / units::kPascalsPerPsf,
-               e.load_factor_g.z(), e.thrust_n / units::kNewtonsPerPoundForce, e.envelope_flags);
+               e.load_factor_g.z(), e.thrust_n / units::kNewtonsPerPoundForce, e.envelope_flags, tail);
     return;
   }
   const auto& b = s.body;
@@ -158,12 +169,13 @@ void WriteRow(std::ostream& csv, bool textbook, double t, const F16Model& model,
              b.q_ned_from_body.y(), b.q_ned_from_body.z(), b.omega_body_radps.x(), b.omega_body_radps.y(),
              b.omega_body_radps.z(), s.power_percent);
   fmt::print(csv, "{:.6g},{:.6g},{:.6g},{:.6g},", tu.throttle, tu.elevator_deg, tu.aileron_deg, tu.rudder_deg);
-  fmt::print(csv, "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n",
+  fmt::print(csv, "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}",
              f.air.airspeed_mps, RadToDeg(f.air.alpha_rad), RadToDeg(f.air.beta_rad), RadToDeg(euler.roll_rad),
              RadToDeg(euler.pitch_rad), RadToDeg(euler.yaw_rad), RadToDeg(f.heading_rad),
              RadToDeg(f.flight_path_angle_rad), RadToDeg(f.velocity_roll_rad), e.altitude_m, e.air_data.mach,
              e.air_data.dynamic_pressure_pa, e.load_factor_g.x(), e.load_factor_g.y(), e.load_factor_g.z(), e.thrust_n,
              e.envelope_flags);
+  csv << tail;
 }
 
 // Running extremes of the flight, for the summary.
@@ -198,15 +210,20 @@ CommandResult RunFly(const FlyCommand& command, std::ostream& out) {
 
   std::ofstream csv(command.out_path);
   if (!csv) return Fail(kExitFailure, "--out: cannot write " + command.out_path);
-  WriteHeader(csv, command.textbook_units);
+  WriteHeader(csv, command.textbook_units, command.actuators);
 
   const auto steps = static_cast<std::uint64_t>(std::llround(command.seconds / dynamics::kStepSeconds));
   aircraft::F16State state = trim->state;
   Extremes nz, alpha, altitude, airspeed;
   std::uint64_t outside_steps = 0, rows = 0;
-  aircraft::F16Controls controls = trim->controls;
+  if (command.actuators) aircraft::InitialiseF16FlightControl(*model, trim->controls, state);
   for (std::uint64_t tick = 0;; ++tick) {
-    controls = schedule ? schedule->At(tick, trim->controls) : trim->controls;
+    // Without actuators the file's surfaces drive the model directly; with them they are
+    // the actuators' commands, and the actuators' present positions drive the model.
+    const aircraft::F16Controls commanded = schedule ? schedule->At(tick, trim->controls) : trim->controls;
+    aircraft::F16Controls controls = commanded;
+    if (command.actuators)
+      controls = {commanded.throttle, state.surface_rad.x(), state.surface_rad.y(), state.surface_rad.z()};
     const aircraft::F16Evaluation e = aircraft::EvaluateF16(*model, state, controls);
     nz.Add(e.load_factor_g.z());
     alpha.Add(RadToDeg(e.air.alpha_rad));
@@ -215,13 +232,16 @@ CommandResult RunFly(const FlyCommand& command, std::ostream& out) {
     if (tick % command.every == 0 || tick == steps) {
       // Seconds come from the tick counter, never from accumulation.
       WriteRow(csv, command.textbook_units, static_cast<double>(tick) * dynamics::kStepSeconds, *model, state,
-               controls);
+               controls, command.actuators ? &commanded : nullptr);
       ++rows;
     }
     if (tick == steps) break;
     if (auto stepped = aircraft::StepF16(*model, controls, dynamics::kStepSeconds, state); !stepped)
       return Fail(kExitFailure, fmt::format("step at t = {:.3f} s: {}", tick * dynamics::kStepSeconds,
                                             Describe(stepped.error())));
+    if (command.actuators)
+      aircraft::StepF16Actuators(*model, math::Vec3(commanded.elevator_rad, commanded.aileron_rad, commanded.rudder_rad),
+                                 state);
     if (state.envelope_flags != 0) ++outside_steps;
   }
   csv.close();
@@ -232,9 +252,11 @@ CommandResult RunFly(const FlyCommand& command, std::ostream& out) {
   fmt::print(out, "trim          {:.1f} ft/s at {:.0f} ft: alpha {:.3f} deg, elevator {:.3f} deg, throttle {:.4f}\n",
              MetresToFeet(command.trim.airspeed_mps), MetresToFeet(command.trim.altitude_m), RadToDeg(trim->alpha_rad),
              RadToDeg(trim->controls.elevator_rad), trim->controls.throttle);
-  fmt::print(out, "flew          {:.3f} s in {} RK4 steps of 1 ms, inputs: {}\n", steps * dynamics::kStepSeconds, steps,
+  fmt::print(out, "flew          {:.3f} s in {} RK4 steps of 1 ms, inputs: {}{}\n", steps * dynamics::kStepSeconds,
+             steps,
              schedule ? fmt::format("{} rows from {}", schedule->RowCount(), command.inputs_path)
-                      : std::string("trim controls held"));
+                      : std::string("trim controls held"),
+             command.actuators ? ", through the actuators" : "");
   fmt::print(out, "final         airspeed {:.2f} m/s, altitude {:.2f} m, alpha {:.3f} deg, heading {:.2f} deg, "
                   "climb angle {:.3f} deg, position N {:.1f} m E {:.1f} m\n",
              f.air.airspeed_mps, -state.body.position_ned_m.z(), RadToDeg(f.air.alpha_rad), RadToDeg(f.heading_rad),
@@ -246,6 +268,54 @@ CommandResult RunFly(const FlyCommand& command, std::ostream& out) {
              outside_steps == 0 ? std::string("inside the tabulated envelope throughout")
                                 : fmt::format("outside the tables for {} ms", outside_steps));
   fmt::print(out, "wrote         {} rows to {}\n", rows, command.out_path);
+  return {};
+}
+
+CommandResult RunManeuver(const ManeuverCommand& command, std::ostream& out) {
+  if (command.list) {
+    for (const ManeuverDefinition& m : PaperManeuvers()) fmt::print(out, "{:<13} {}\n", m.name, m.description);
+    return {};
+  }
+  auto model = LoadModel(command.model);
+  if (!model) return std::unexpected(model.error());
+  if (command.every == 0) return Fail(kExitUsage, "--every: must be at least 1");
+  std::optional<ManeuverDefinition> from_file;
+  const ManeuverDefinition* definition = nullptr;
+  if (!command.commands_path.empty()) {
+    const auto text = ReadFile(command.commands_path);
+    if (!text) return Fail(kExitUsage, "--commands: " + text.error().message);
+    auto parsed = ManeuverFromCsv(command.commands_path, *text, command.trim);
+    if (!parsed) return Fail(kExitUsage, "--commands: " + parsed.error().message);
+    from_file = std::move(*parsed);
+    definition = &*from_file;
+  } else {
+    definition = FindManeuver(command.name);
+    if (!definition)
+      return Fail(kExitUsage, "maneuver: unknown name '" + command.name + "' (--list shows roll, pitch, yaw, figure-eight)");
+  }
+  const auto record = FlyManeuver(*model, *definition);
+  if (!record) return Fail(kExitFailure, record.error().message);
+
+  const std::string name = command.commands_path.empty()
+                               ? definition->name
+                               : std::filesystem::path(command.commands_path).stem().string();
+  const auto csv = WriteManeuverCsv(*model, *record, command.out_dir, name, command.every);
+  if (!csv) return Fail(kExitFailure, "--out: " + csv.error().message);
+  fmt::print(out, "# F-16 manoeuvre '{}', {} constants, xcg {:.3f}\n", name, ConstantsName(command.model.constants),
+             command.model.xcg);
+  fmt::print(out, "{}\n", definition->description);
+  fmt::print(out, "trim             {:.1f} ft/s at {:.0f} ft: alpha {:.3f} deg, elevator {:.3f} deg, throttle {:.4f}\n",
+             MetresToFeet(definition->trim.airspeed_mps), MetresToFeet(definition->trim.altitude_m),
+             RadToDeg(record->trim.alpha_rad), RadToDeg(record->trim.controls.elevator_rad),
+             record->trim.controls.throttle);
+  PrintMetrics(ComputeMetrics(*model, *record), out);
+  fmt::print(out, "wrote            {}\n", csv->string());
+  if (command.plots) {
+    if (auto plotted = PlotManeuver(*record, *csv, command.out_dir, name, "F-16 " + name); !plotted)
+      return Fail(kExitFailure, plotted.error().message);
+    fmt::print(out, "figures          {0}_path.png {0}_rates.png {0}_surfaces.png {0}_air.png in {1}\n", name,
+               command.out_dir);
+  }
   return {};
 }
 

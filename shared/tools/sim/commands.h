@@ -59,7 +59,20 @@ struct FlyCommand {
   std::uint32_t every = 10;       // write a row every N steps (and at t = 0)
   std::string out_path;
   bool textbook_units = false;
+  bool actuators = false;  // the file's surfaces are actuator commands, not positions
 };
 CommandResult RunFly(const FlyCommand& command, std::ostream& out);
+
+struct ManeuverCommand {
+  ModelChoice model;
+  bool list = false;
+  std::string name;               // one of the paper's manoeuvres, or
+  std::string commands_path;      // a CSV of rate or stick commands, flown from `trim`
+  aircraft::F16TrimRequest trim;  // for commands_path
+  std::string out_dir;
+  std::uint32_t every = 10;       // CSV row every N steps
+  bool plots = true;
+};
+CommandResult RunManeuver(const ManeuverCommand& command, std::ostream& out);
 
 }  // namespace sortie::tools

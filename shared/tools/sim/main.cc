@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "shared/tables/csv_table.h"
 #include "shared/tools/sim/commands.h"
 #include "shared/tools/sim/quantity.h"
 
@@ -34,14 +35,9 @@ CLI::Option* AddNumberList(CLI::App* app, const std::string& name, std::array<do
   return app->add_option_function<std::string>(
       name,
       [&values, name](const std::string& text) {
-        std::vector<std::string> fields;
-        size_t start = 0;
-        while (true) {
-          const size_t comma = text.find(',', start);
-          fields.push_back(text.substr(start, comma - start));
-          if (comma == std::string::npos) break;
-          start = comma + 1;
-        }
+        const auto lines = sortie::tables::SplitCsv(text);
+        const std::vector<std::string_view> fields =
+            lines.empty() ? std::vector<std::string_view>{} : lines.front().fields;
         if (fields.size() != kCount)
           throw CLI::ValidationError(name, "expected " + std::to_string(kCount) + " comma-separated numbers, got " +
                                                std::to_string(fields.size()));
@@ -124,6 +120,31 @@ int main(int argc, char** argv) {
   fly_app->add_option("--out", fly.out_path, "trajectory CSV to write")->required();
   fly_app->add_flag("--textbook-units", fly.textbook_units,
                     "state columns VT,alpha,beta,phi,theta,psi,p,q,r,north,east,alt,power in textbook units");
+  fly_app->add_flag("--actuators", fly.actuators,
+                    "pass the file's surface values through the actuator models (20.2 rad/s lag, rate and position "
+                    "limits) as commands; the trajectory then shows commands and actual positions");
+
+  // maneuver
+  sortie::tools::ManeuverCommand maneuver;
+  maneuver.trim.airspeed_mps = 800.0 * 0.3048;
+  maneuver.trim.altitude_m = 10000.0 * 0.3048;
+  CLI::App* maneuver_app = app.add_subcommand(
+      "maneuver", "fly one of the F-16 paper's closed-loop manoeuvres (or a command file) and plot it");
+  AddModelOptions(maneuver_app, maneuver.model);
+  maneuver_app->add_option("name", maneuver.name, "roll, pitch, yaw or figure-eight");
+  maneuver_app->add_flag("--list", maneuver.list, "list the manoeuvres and what each shows");
+  auto* commands_option = maneuver_app->add_option(
+      "--commands", maneuver.commands_path,
+      "CSV of rate commands (time_s,p_deg_s,q_deg_s,r_deg_s,throttle) or stick inputs "
+      "(time_s,stick_roll,stick_pitch,stick_yaw,throttle), each row held until the next");
+  AddQuantity(maneuver_app, "--trim-airspeed", maneuver.trim.airspeed_mps, Dimension::kSpeed,
+              "initial trim airspeed for --commands (default 800ft/s)");
+  AddQuantity(maneuver_app, "--trim-altitude", maneuver.trim.altitude_m, Dimension::kLength,
+              "initial trim altitude for --commands (default 10000ft)");
+  maneuver_app->add_option("--out", maneuver.out_dir, "directory for the CSV and the figures")->default_val("out");
+  maneuver_app->add_option("--every", maneuver.every, "write a CSV row every N steps of 1 ms")->default_val(10);
+  maneuver_app->add_flag("!--no-plots", maneuver.plots, "write the CSV only, no figures");
+  commands_option->excludes(maneuver_app->get_option("name"));
 
   try {
     app.parse(argc, argv);
@@ -151,6 +172,12 @@ int main(int argc, char** argv) {
     result = sortie::tools::RunDerivatives(derivatives, std::cout);
   } else if (fly_app->parsed()) {
     result = sortie::tools::RunFly(fly, std::cout);
+  } else if (maneuver_app->parsed()) {
+    if (!maneuver.list && maneuver.name.empty() && maneuver.commands_path.empty()) {
+      std::cerr << "sortie-sim: maneuver: give a name (roll, pitch, yaw, figure-eight), --commands FILE or --list\n";
+      return sortie::tools::kExitUsage;
+    }
+    result = sortie::tools::RunManeuver(maneuver, std::cout);
   }
   if (!result) {
     std::cerr << "sortie-sim: " << result.error().message << "\n";

@@ -27,7 +27,6 @@ add_library(sortie_core STATIC
   common/fault.cc
   math/rotation.cc
   geodesy/range_origin.cc
-  atmosphere/tp1538.cc
   atmosphere/us_standard_1976.cc
   tables/csv_table.cc
   dynamics/rigid_body.cc

@@ -7,6 +7,7 @@ sortie_add_test(f16_test
     shared/aircraft/f16/f16_trim_test.cc
     shared/aircraft/f16/f16_step_test.cc
     shared/aircraft/f16/f16_data_test.cc
+    shared/aircraft/f16/f16_flight_control_test.cc
   LIBS sortie_core)
 
 sortie_add_test(dynamics_test
@@ -20,6 +21,7 @@ sortie_add_test(sim_cli_test
     shared/tools/sim/quantity_test.cc
     shared/tools/sim/control_schedule_test.cc
     shared/tools/sim/sortie_sim_test.cc
+    shared/tools/sim/maneuver_test.cc
   LIBS sortie_sim_cli)
 target_compile_definitions(sim_cli_test PRIVATE
   SORTIE_SIM_PATH="$<TARGET_FILE:sortie-sim>"

@@ -7,15 +7,6 @@
 
 namespace sortie::dynamics {
 
-AirAngles AirAnglesOf(const math::Vec3& v) {
-  AirAngles a;
-  a.airspeed_mps = v.norm();
-  if (a.airspeed_mps < kMinimumAirspeedMps) return a;
-  a.alpha_rad = std::atan2(v.z(), v.x());
-  a.beta_rad = std::asin(std::clamp(v.y() / a.airspeed_mps, -1.0, 1.0));
-  return a;
-}
-
 AirAngleRates AirAngleRatesOf(const math::Vec3& v, const math::Vec3& v_dot) {
   AirAngleRates r;
   const double vt = v.norm();

@@ -5,6 +5,9 @@
 // any thread may call them. There is no wind yet, so air- and ground-relative agree.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 #include "shared/dynamics/rigid_body.h"
 
 namespace sortie::dynamics {
@@ -26,7 +29,15 @@ struct FlightPath {
   double velocity_roll_rad = 0.0;      // mu: bank of the wind axes about the velocity
 };
 
-AirAngles AirAnglesOf(const math::Vec3& velocity_body_mps);
+// Inline: it runs four times per aircraft per step and once more in the flight control.
+inline AirAngles AirAnglesOf(const math::Vec3& v) {
+  AirAngles a;
+  a.airspeed_mps = v.norm();
+  if (a.airspeed_mps < kMinimumAirspeedMps) return a;
+  a.alpha_rad = std::atan2(v.z(), v.x());
+  a.beta_rad = std::asin(std::clamp(v.y() / a.airspeed_mps, -1.0, 1.0));
+  return a;
+}
 
 // Rates of V, alpha and beta for body velocity v and body acceleration v_dot (the
 // wind-axis force equations in body form). Pre: u^2 + w^2 > 0.

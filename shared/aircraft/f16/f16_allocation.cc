@@ -66,8 +66,16 @@ F16Allocation AllocateF16(const F16Model& model, const F16AllocationInput& in) {
     }
   }
   if (!found) {
+    // No root: g keeps one sign, and being piecewise linear its |g| is smallest at one
+    // of the points. That is a limit where Cm0 falls monotonically with el, but an
+    // interior kink where it does not (alpha above about 33 deg, where Cm0 is lowest
+    // near +12 deg): the limit alone would give up nose-down moment and make the
+    // elevator jump to the stop as the requirement passes the curve's bottom.
     out.elevator_saturated = true;
-    out.elevator_deg = std::fabs(values.front()) < std::fabs(values.back()) ? points.front() : points.back();
+    int best = kElevatorPoints - 1;
+    for (int i = 0; i < kElevatorPoints; ++i)
+      if (std::fabs(values[i]) < std::fabs(values[best])) best = i;
+    out.elevator_deg = points[best];
   }
   out.elevator_deg = std::clamp(out.elevator_deg, -el_max, el_max);
   out.coefficient_shortfall.y() = g(out.elevator_deg);

@@ -10,7 +10,8 @@
 //    the root is bracketed by bisection over those segments and then solved exactly
 //    within its segment: the limit a bisection on el converges to, in one step. With
 //    several roots, the one nearest the present elevator wins (no jumps); with none,
-//    the limit where |g| is smallest (the one nearest the root), flagged saturated.
+//    the segment end where |g| is smallest (a limit, or the +12 deg kink where Cm0 is
+//    not monotonic in el at high alpha), flagged saturated.
 //  * Aileron and rudder from the roll and yaw equations, linear in both at the current
 //    alpha and beta (2x2, Cramer). If one exceeds its limit it is clipped and the other
 //    is re-solved from its own axis's equation with the clipped one fixed, then clipped.

@@ -21,6 +21,17 @@ constexpr double kMaxRateCommandRadps = 10.0;
 constexpr double kMinDynamicPressurePa = 1.0;
 // A coefficient shortfall above this means the axis's equation was not met.
 constexpr double kShortfallTolerance = 1e-9;
+// Turn coordination divides by the airspeed; below this it uses this (a fighter below
+// 50 m/s is not flying a coordinated turn).
+constexpr double kCoordinationMinAirspeedMps = 50.0;
+
+// The body yaw rate of a coordinated turn at the present attitude: the heading rate
+// g tan(phi) / V of a level turn, projected on the body z axis (cos(phi) cos(theta)).
+double CoordinatedYawRate(const F16Model& model, const F16State& state, double airspeed_mps) {
+  const math::Mat3 r = dynamics::NedFromBody(state.body);
+  // r(2,1) = sin(phi) cos(theta): the body y axis' downward component.
+  return model.gravity_mps2 * r(2, 1) / std::max(airspeed_mps, kCoordinationMinAirspeedMps);
+}
 
 }  // namespace
 
@@ -42,12 +53,13 @@ control::RateLoopGains F16RateLoopGains() {
   return g;
 }
 
-std::expected<F16Demand, Fault> F16DemandFromStick(const control::StickInput& stick) {
+std::expected<F16Demand, Fault> F16DemandFromStick(const F16Model& model, const control::StickInput& stick) {
   const auto valid = control::ValidateStick(stick);
   if (!valid) return std::unexpected(valid.error());
   F16Demand demand;
-  demand.rate_command_radps = control::ShapeStick(F16StickShaping(), *valid);
+  demand.rate_command_radps = control::ShapeStick(model.stick_shaping, *valid);
   demand.throttle = valid->throttle;
+  demand.coordinate_turns = true;
   return demand;
 }
 
@@ -86,10 +98,19 @@ std::expected<void, Fault> TickF16(const F16Model& model, const F16Demand& deman
   const atmosphere::AirData air_data =
       atmosphere::Tp1538AirData(model.data.atmosphere, air.airspeed_mps, -state.body.position_ned_m.z());
 
+  // The rate command, with turn coordination if asked for: the roll command is then
+  // about the velocity vector (body p cos(alpha), r p sin(alpha)), so rolling does not
+  // trade angle of attack for sideslip, and the turn's yaw rate is added.
+  math::Vec3 rate_command = demand.rate_command_radps;
+  if (demand.coordinate_turns) {
+    const double roll = rate_command.x();
+    rate_command.x() = roll * std::cos(air.alpha_rad);
+    rate_command.z() += roll * std::sin(air.alpha_rad) + CoordinatedYawRate(model, state, air.airspeed_mps);
+  }
+
   // Rate loop: the moment that gives the desired angular acceleration.
   const control::RateLoopState loop{state.rate_reference_radps, state.rate_error_integral_rad};
-  const control::RateLoopOutput out =
-      control::ComputeRateLoop(model.rate_loop, model.mass, loop, omega, demand.rate_command_radps);
+  const control::RateLoopOutput out = control::ComputeRateLoop(model.rate_loop, model.mass, loop, omega, rate_command);
   const double qs = std::max(air_data.dynamic_pressure_pa, kMinDynamicPressurePa) * model.wing_area_m2;
   const math::Vec3 required(out.required_moment_nm.x() / (qs * model.span_m),
                             out.required_moment_nm.y() / (qs * model.chord_m),
@@ -107,41 +128,41 @@ std::expected<void, Fault> TickF16(const F16Model& model, const F16Demand& deman
   const math::Vec3 command(units::DegToRad(a.elevator_deg), units::DegToRad(a.aileron_deg),
                            units::DegToRad(a.rudder_deg));
 
-  // Anti-windup: hold an axis's integral while its moment falls short in the direction
-  // the error pushes (integrating would only deepen the saturation). Coefficient i
-  // (Cl, Cm, Cn) serves axis i (roll, pitch, yaw).
-  std::uint64_t flags = 0;
-  if (a.elevator_saturated) flags |= kElevatorSaturated;
-  if (a.aileron_saturated) flags |= kAileronSaturated;
-  if (a.rudder_saturated) flags |= kRudderSaturated;
-  // The same holds while the axis's actuator is still travelling at its rate limit
-  // (flagged by the last tick's actuator update): the surface cannot yet give what is
-  // asked, and integrating the error meanwhile would overshoot once it arrives.
-  constexpr std::uint64_t kFrozenFlags[3] = {kRollIntegratorFrozen, kPitchIntegratorFrozen, kYawIntegratorFrozen};
-  // Surface serving each axis: roll <- aileron, pitch <- elevator, yaw <- rudder.
-  constexpr std::uint64_t kAxisRateLimited[3] = {kAileronRateLimited, kElevatorRateLimited, kRudderRateLimited};
-  bool frozen[3] = {false, false, false};
-  for (int axis = 0; axis < 3; ++axis) {
-    const double shortfall = a.coefficient_shortfall[axis];
-    const bool short_of_demand = std::fabs(shortfall) > kShortfallTolerance && shortfall * out.error_radps[axis] < 0.0;
-    if (short_of_demand || (state.control_flags & kAxisRateLimited[axis]) != 0) {
-      frozen[axis] = true;
-      flags |= kFrozenFlags[axis];
-    }
-  }
-
   // Airframe: the surfaces where the actuators have them now drive this step.
   F16State next = state;
   const F16Controls controls{demand.throttle, state.surface_rad.x(), state.surface_rad.y(), state.surface_rad.z()};
   if (auto stepped = StepF16(model, controls, dynamics::kStepSeconds, next); !stepped) return stepped;
 
-  // Then the actuators and the loop's memory advance to the next tick.
-  flags |= StepF16Actuators(model, command, next);
+  // The actuators move towards the new command for the next tick.
+  std::uint64_t flags = StepF16Actuators(model, command, next);
+  if (a.elevator_saturated) flags |= kElevatorSaturated;
+  if (a.aileron_saturated) flags |= kAileronSaturated;
+  if (a.rudder_saturated) flags |= kRudderSaturated;
+
+  // Anti-windup: hold an axis's integral while its moment falls short in the direction
+  // the error pushes (integrating would only deepen the saturation), and while its
+  // actuator travels at its rate limit (the surface cannot yet give what is asked, and
+  // integrating the error meanwhile would overshoot once it arrives). Coefficient i
+  // (Cl, Cm, Cn) serves axis i (roll, pitch, yaw); roll <- aileron, pitch <- elevator,
+  // yaw <- rudder.
+  constexpr std::uint64_t kFrozenFlags[3] = {kRollIntegratorFrozen, kPitchIntegratorFrozen, kYawIntegratorFrozen};
+  constexpr std::uint64_t kAxisRateLimited[3] = {kAileronRateLimited, kElevatorRateLimited, kRudderRateLimited};
+  bool frozen[3] = {false, false, false};
+  for (int axis = 0; axis < 3; ++axis) {
+    const double shortfall = a.coefficient_shortfall[axis];
+    const bool short_of_demand = std::fabs(shortfall) > kShortfallTolerance && shortfall * out.error_radps[axis] < 0.0;
+    if (short_of_demand || (flags & kAxisRateLimited[axis]) != 0) {
+      frozen[axis] = true;
+      flags |= kFrozenFlags[axis];
+    }
+  }
+
+  // The loop's memory advances to the next tick.
   control::RateLoopState advanced = loop;
-  control::AdvanceRateLoop(model.rate_loop, out, demand.rate_command_radps, frozen, advanced);
+  control::AdvanceRateLoop(model.rate_loop, out, rate_command, frozen, advanced);
   next.rate_reference_radps = advanced.reference_radps;
   next.rate_error_integral_rad = advanced.error_integral_rad;
-  next.rate_command_radps = demand.rate_command_radps;
+  next.rate_command_radps = rate_command;
   next.surface_command_rad = command;
   next.control_flags = flags;
   state = next;

@@ -18,7 +18,8 @@
 namespace sortie::aircraft {
 
 enum F16ControlFlag : std::uint64_t {
-  kElevatorSaturated = 1u << 0,  // allocation asked for more than +-25 deg
+  kElevatorSaturated = 1u << 0,  // the pitching moment required is beyond the elevator (at a stop, or at
+                                 // the +12 deg kink where Cm0 bottoms out at high alpha)
   kAileronSaturated = 1u << 1,   // ... +-21.5 deg
   kRudderSaturated = 1u << 2,    // ... +-30 deg
   kElevatorRateLimited = 1u << 3,  // the actuator moved at its rate limit
@@ -33,6 +34,12 @@ enum F16ControlFlag : std::uint64_t {
 struct F16Demand {
   math::Vec3 rate_command_radps = math::Vec3::Zero();  // (p, q, r)
   double throttle = 0.0;                               // 0..1
+  // Coordinate turns as a fighter's flight control does for a pilot without pedals: roll
+  // about the velocity vector instead of the body axis, and add the yaw rate of a
+  // coordinated turn at the present bank, g sin(phi) cos(theta) / V. Banking and pulling
+  // then turns without sideslip. Stick demands set it; the paper's manoeuvres, which
+  // command body rates as such, do not.
+  bool coordinate_turns = false;
 };
 
 // The F-16's stick shaping. Roll 180 deg/s: the paper's roll-rate command, and within
@@ -45,15 +52,16 @@ struct F16Demand {
 control::StickShaping F16StickShaping();
 
 // Rate-loop gains per axis: Kp = 2 zeta wn, Ki = wn^2 with zeta = 0.9, and wn chosen
-// below the actuators' 20.2 rad/s (roll 6, pitch 5, yaw 3 rad/s); the reference model
-// time constants (roll 0.08 s, pitch 0.12 s, yaw 0.3 s) keep the command's
+// below the actuators' 20.2 rad/s (roll 8, pitch 5, yaw 3 rad/s); the reference model
+// time constants (roll 0.15 s, pitch 0.12 s, yaw 0.3 s) keep the command's
 // acceleration within what the rate-limited surfaces deliver. docs/FLIGHT_CONTROL.md
 // derives them and the stability margin with the actuator lag.
 control::RateLoopGains F16RateLoopGains();
 
-// Converts a stick input into a demand with the F-16's shaping. Fails naming the field
-// for NaN, infinity or values beyond the clamp margin (see control::ValidateStick).
-std::expected<F16Demand, Fault> F16DemandFromStick(const control::StickInput& stick);
+// Converts a stick input into a demand with the F-16's shaping and turn coordination.
+// Fails naming the field for NaN, infinity or values beyond the clamp margin (see
+// control::ValidateStick).
+std::expected<F16Demand, Fault> F16DemandFromStick(const F16Model& model, const control::StickInput& stick);
 
 // Moves the actuators one step towards `surface_command_rad` (elevator, aileron, rudder)
 // and records the result in state.surface_rad; returns rate/position-limit flags.

@@ -17,11 +17,8 @@ F16Rate operator*(double s, const F16Rate& a) {
   return {s * a.body, s * a.power_percent_per_s};
 }
 
-F16State Advanced(const F16State& x, const F16Rate& rate, double h) {
-  F16State out = x;
-  out.body = dynamics::Advanced(x.body, rate.body, h);
-  out.power_percent = x.power_percent + h * rate.power_percent_per_s;
-  return out;
+F16AirframeState Advanced(const F16AirframeState& x, const F16Rate& rate, double h) {
+  return {dynamics::Advanced(x.body, rate.body, h), x.power_percent + h * rate.power_percent_per_s};
 }
 
 F16PreparedControls PrepareF16Controls(const F16Model& model, const F16Controls& u) {
@@ -35,10 +32,10 @@ F16PreparedControls PrepareF16Controls(const F16Model& model, const F16Controls&
 }
 
 F16Evaluation EvaluateF16(const F16Model& model, const F16State& x, const F16Controls& u) {
-  return EvaluateF16(model, x, PrepareF16Controls(model, u));
+  return EvaluateF16(model, F16AirframeState{x.body, x.power_percent}, PrepareF16Controls(model, u));
 }
 
-F16Evaluation EvaluateF16(const F16Model& model, const F16State& x, const F16PreparedControls& u) {
+F16Evaluation EvaluateF16(const F16Model& model, const F16AirframeState& x, const F16PreparedControls& u) {
   F16Evaluation e;
   const double rad_to_deg = model.deg_per_rad_air_angles;
 
@@ -90,7 +87,7 @@ F16Evaluation EvaluateF16(const F16Model& model, const F16State& x, const F16Pre
   return e;
 }
 
-F16Rate F16Derivative(const F16Model& model, const F16State& state,
+F16Rate F16Derivative(const F16Model& model, const F16AirframeState& state,
                       const F16PreparedControls& controls, std::uint64_t& envelope_flags) {
   const F16Evaluation e = EvaluateF16(model, state, controls);
   envelope_flags |= e.envelope_flags;
@@ -153,13 +150,16 @@ std::expected<void, Fault> StepF16(const F16Model& model, const F16Controls& con
 
   // Validation admits a quaternion within 1e-6 of unit length (e.g. one set from outside);
   // the stages need it unit to rounding.
-  F16State start = state;
+  F16AirframeState start{state.body, state.power_percent};
   dynamics::NormaliseAttitude(start.body);
   const F16PreparedControls prepared = PrepareF16Controls(model, controls);
   std::uint64_t flags = 0;
-  F16State next = dynamics::Rk4Step(start, dt_s, [&](const F16State& x) {
+  const F16AirframeState end = dynamics::Rk4Step(start, dt_s, [&](const F16AirframeState& x) {
     return F16Derivative(model, x, prepared, flags);
   });
+  F16State next = state;
+  next.body = end.body;
+  next.power_percent = end.power_percent;
   dynamics::NormaliseAttitude(next.body);
   next.envelope_flags = flags;
   if (auto finite = CheckFinite(next); !finite) return finite;

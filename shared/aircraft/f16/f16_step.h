@@ -24,7 +24,14 @@
 
 namespace sortie::aircraft {
 
-// Time derivative of an F16State's integrated fields.
+// The part of an F16State that RK4 integrates (the airframe): small, so the four stage
+// states of a step copy little.
+struct F16AirframeState {
+  dynamics::RigidBodyState body;
+  double power_percent = 0.0;
+};
+
+// Its time derivative.
 struct F16Rate {
   dynamics::RigidBodyRate body;
   double power_percent_per_s = 0.0;
@@ -32,8 +39,8 @@ struct F16Rate {
 
 F16Rate operator+(const F16Rate& a, const F16Rate& b);
 F16Rate operator*(double s, const F16Rate& a);
-// x + h * rate over the integrated fields; derived fields are carried over.
-F16State Advanced(const F16State& x, const F16Rate& rate, double h);
+// x + h * rate.
+F16AirframeState Advanced(const F16AirframeState& x, const F16Rate& rate, double h);
 
 // Below this airspeed the rate-damping terms use it in place of the true airspeed (the
 // reference divides by VT). It only matters when the aircraft is nearly at rest, where
@@ -68,13 +75,13 @@ struct F16PreparedControls {
 F16PreparedControls PrepareF16Controls(const F16Model& model, const F16Controls& controls);
 
 // Evaluates the model. Pre: state and controls passed ValidateF16State/Controls.
-F16Evaluation EvaluateF16(const F16Model& model, const F16State& state,
+F16Evaluation EvaluateF16(const F16Model& model, const F16AirframeState& airframe,
                           const F16PreparedControls& controls);
 F16Evaluation EvaluateF16(const F16Model& model, const F16State& state,
                           const F16Controls& controls);
 
 // The rate alone (what RK4 calls), also reporting the envelope flags of the point.
-F16Rate F16Derivative(const F16Model& model, const F16State& state,
+F16Rate F16Derivative(const F16Model& model, const F16AirframeState& airframe,
                       const F16PreparedControls& controls, std::uint64_t& envelope_flags);
 
 // Controls must be finite, with the throttle within 0..1 and every surface within its

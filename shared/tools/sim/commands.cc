@@ -284,7 +284,7 @@ CommandResult RunManeuver(const ManeuverCommand& command, std::ostream& out) {
   if (!command.commands_path.empty()) {
     const auto text = ReadFile(command.commands_path);
     if (!text) return Fail(kExitUsage, "--commands: " + text.error().message);
-    auto parsed = ManeuverFromCsv(command.commands_path, *text, command.trim);
+    auto parsed = ManeuverFromCsv(*model, command.commands_path, *text, command.trim);
     if (!parsed) return Fail(kExitUsage, "--commands: " + parsed.error().message);
     from_file = std::move(*parsed);
     definition = &*from_file;

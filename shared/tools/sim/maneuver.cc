@@ -126,8 +126,8 @@ const ManeuverDefinition* FindManeuver(std::string_view name) {
   return nullptr;
 }
 
-std::expected<ManeuverDefinition, Error> ManeuverFromCsv(std::string_view file, std::string_view text,
-                                                        const aircraft::F16TrimRequest& trim) {
+std::expected<ManeuverDefinition, Error> ManeuverFromCsv(const aircraft::F16Model& model, std::string_view file,
+                                                        std::string_view text, const aircraft::F16TrimRequest& trim) {
   const auto at = [&](int line, const std::string& what) {
     return std::unexpected(Error{std::string(file) + ":" + std::to_string(line) + ": " + what});
   };
@@ -148,6 +148,7 @@ std::expected<ManeuverDefinition, Error> ManeuverFromCsv(std::string_view file, 
     std::uint64_t tick;
     math::Vec3 rates;
     std::optional<double> throttle;
+    bool coordinate_turns;
   };
   std::vector<Row> rows;
   for (size_t i = 1; i < lines.size(); ++i) {
@@ -162,7 +163,7 @@ std::expected<ManeuverDefinition, Error> ManeuverFromCsv(std::string_view file, 
     const double steps = values[0] / dynamics::kStepSeconds;
     if (values[0] < 0.0 || std::fabs(steps - std::round(steps)) > 1e-6)
       return at(line.line_number, "time_s must be non-negative and on a 1 ms step boundary");
-    Row row{static_cast<std::uint64_t>(std::round(steps)), math::Vec3::Zero(), std::nullopt};
+    Row row{static_cast<std::uint64_t>(std::round(steps)), math::Vec3::Zero(), std::nullopt, stick};
     if (!rows.empty() && row.tick <= rows.back().tick) return at(line.line_number, "time_s must increase from row to row");
     if (!line.fields[4].empty()) {
       const auto throttle = tables::ParseNumber(line.fields[4]);
@@ -172,7 +173,7 @@ std::expected<ManeuverDefinition, Error> ManeuverFromCsv(std::string_view file, 
     }
     if (stick) {
       // As a station's input: validated, clamped, shaped.
-      const auto demand = aircraft::F16DemandFromStick({values[1], values[2], values[3], row.throttle.value_or(0.0)});
+      const auto demand = aircraft::F16DemandFromStick(model, {values[1], values[2], values[3], row.throttle.value_or(0.0)});
       if (!demand) return at(line.line_number, Describe(demand.error()));
       row.rates = demand->rate_command_radps;
     } else {
@@ -198,6 +199,7 @@ std::expected<ManeuverDefinition, Error> ManeuverFromCsv(std::string_view file, 
     const Row& row = *(after - 1);
     d.rate_command_radps = row.rates;
     d.throttle = row.throttle.value_or(trim_throttle);
+    d.coordinate_turns = row.coordinate_turns;
     return d;
   };
   return m;

@@ -38,10 +38,10 @@ const ManeuverDefinition* FindManeuver(std::string_view name);
 // A manoeuvre from a CSV of rate commands (time_s,p_deg_s,q_deg_s,r_deg_s,throttle) or
 // of stick inputs (time_s,stick_roll,stick_pitch,stick_yaw,throttle); rows hold from
 // their time until the next (on 1 ms boundaries); an empty throttle cell holds the trim
-// throttle. Stick rows go through the F-16's stick shaping and are validated as a
-// station's input would be.
-std::expected<ManeuverDefinition, Error> ManeuverFromCsv(std::string_view file_name, std::string_view text,
-                                                        const aircraft::F16TrimRequest& trim);
+// throttle. Stick rows go through the F-16's stick shaping and turn coordination and
+// are validated as a station's input would be.
+std::expected<ManeuverDefinition, Error> ManeuverFromCsv(const aircraft::F16Model& model, std::string_view file_name,
+                                                        std::string_view text, const aircraft::F16TrimRequest& trim);
 
 // One recorded step.
 struct ManeuverSample {

@@ -132,6 +132,61 @@ TEST_F(SortieSim, DamagedDataDirectoryFailsTheLoadWithFileAndLine) {
               HasSubstr("cx.csv:13"));  // first problem wins; files are read in order
 }
 
+TEST_F(SortieSim, FlyWithActuatorsShowsCommandsAndLaggingPositions) {
+  const fs::path inputs = dir_ / "inputs.csv";
+  std::ofstream(inputs) << "time_s,throttle,elevator_deg,aileron_deg,rudder_deg\n0.5,,-10,,\n";
+  const fs::path trajectory = dir_ / "trajectory.csv";
+  const SimRun run = Sim("fly --trim-airspeed 502ft/s --trim-altitude 1000ft --inputs " + inputs.string() +
+                         " --seconds 1 --every 100 --out " + trajectory.string() + " --actuators");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("through the actuators"));
+  std::ifstream csv(trajectory);
+  std::string header, line, last;
+  std::getline(csv, header);
+  EXPECT_THAT(header, ::testing::EndsWith(",elevator_cmd_deg,aileron_cmd_deg,rudder_cmd_deg"));
+  std::vector<std::string> rows;
+  while (std::getline(csv, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 11u);
+  // At 0.6 s the command is -10 deg but the elevator, limited to 60 deg/s, has moved
+  // exactly 6 deg from its trim position in the 0.1 s since (the lag alone would move it
+  // faster: 20 rad/s * 9 deg = 180 deg/s at first). Printed to 6 figures.
+  const auto field = [&](const std::string& row, const std::string& name) {
+    std::vector<std::string> names, values;
+    std::stringstream h(header), v(row);
+    std::string cell;
+    while (std::getline(h, cell, ',')) names.push_back(cell);
+    while (std::getline(v, cell, ',')) values.push_back(cell);
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return std::stod(values.at(i));
+    ADD_FAILURE() << name;
+    return 0.0;
+  };
+  const double trim = field(rows[0], "elevator_deg");
+  EXPECT_DOUBLE_EQ(field(rows[6], "elevator_cmd_deg"), -10.0);
+  EXPECT_NEAR(field(rows[6], "elevator_deg"), trim - 6.0, 1e-4);
+}
+
+TEST_F(SortieSim, ManeuverWritesItsCsvAndFigures) {
+  const SimRun list = Sim("maneuver --list");
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_THAT(list.out, HasSubstr("figure-eight"));
+  const SimRun run = Sim("maneuver roll --out " + dir_.string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("rms_rate_error"));
+  for (const char* file : {"roll.csv", "roll_path.png", "roll_rates.png", "roll_surfaces.png", "roll_air.png"}) {
+    ASSERT_TRUE(fs::exists(dir_ / file)) << file;
+    EXPECT_GT(fs::file_size(dir_ / file), 1000u) << file;
+  }
+  // PNG signature: gnuplot wrote images, not error text.
+  std::ifstream png(dir_ / "roll_rates.png", std::ios::binary);
+  char signature[8] = {};
+  png.read(signature, 8);
+  EXPECT_EQ(std::string(signature + 1, 3), "PNG");
+  const SimRun unknown = Sim("maneuver loop --out " + dir_.string());
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("unknown name 'loop'"));
+}
+
 TEST_F(SortieSim, HelpDocumentsTheCommands) {
   const SimRun run = Sim("fly --help");
   EXPECT_EQ(run.exit_code, 0);

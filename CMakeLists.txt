@@ -17,5 +17,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 
 enable_testing()
 
+add_subdirectory(proto)
 add_subdirectory(shared)
+add_subdirectory(db)
+add_subdirectory(server)
+add_subdirectory(client)
 add_subdirectory(tests)

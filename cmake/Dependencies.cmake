@@ -12,3 +12,8 @@ find_package(CLI11 REQUIRED)                         # libcli11-dev
 find_package(GTest REQUIRED)                         # libgtest-dev, libgmock-dev
 find_package(benchmark REQUIRED)                     # libbenchmark-dev
 find_program(SORTIE_GNUPLOT gnuplot)                 # gnuplot-nox (figures; optional at build time)
+find_package(Boost 1.74 REQUIRED)                    # libboost-dev (Asio is header-only)
+find_package(Protobuf REQUIRED)                      # libprotobuf-dev, protobuf-compiler
+find_package(SQLiteCpp REQUIRED)                     # libsqlitecpp-dev (brings SQLite3)
+find_package(tomlplusplus REQUIRED)                  # libtomlplusplus-dev
+find_package(Threads REQUIRED)

@@ -47,4 +47,5 @@ target_include_directories(sortie_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sortie_core PUBLIC Eigen3::Eigen PkgConfig::GeographicLib
                                   PRIVATE sortie_f16_data)
 
+add_subdirectory(wire)
 add_subdirectory(tools)

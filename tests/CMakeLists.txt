@@ -34,3 +34,6 @@ include("${CMAKE_CURRENT_LIST_DIR}/HeaderCheck.cmake")
 # The flight model, dynamics, tools and benchmarks.
 include(${CMAKE_CURRENT_SOURCE_DIR}/flight_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/control_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/db_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/server_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/client_tests.cmake)

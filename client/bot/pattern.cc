@@ -1,0 +1,148 @@
+#include "client/bot/pattern.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "shared/aircraft/f16/f16_flight_control.h"
+#include "shared/math/rotation.h"
+#include "shared/math/units.h"
+
+namespace sortie::bot {
+
+namespace {
+
+constexpr double kGravityMps2 = 9.80665;
+constexpr double kOrbitBankDeg = 30.0;
+constexpr double kFigureEightBankDeg = 45.0;
+// Gains of the small autopilot the patterns share: bank error to roll rate (1/s),
+// altitude error to flight-path angle (rad/m, capped), flight-path error to pitch rate.
+constexpr double kBankGain = 1.5;
+constexpr double kAltitudeGain = 0.002;
+constexpr double kMaxFlightPathRad = 0.05;
+constexpr double kFlightPathGain = 1.0;
+constexpr double kNegligibleRateRadps = 1e-4;
+
+double Wrap(double angle_rad) { return std::remainder(angle_rad, 2.0 * std::numbers::pi); }
+
+}  // namespace
+
+const char* ToString(Pattern pattern) {
+  switch (pattern) {
+    case Pattern::kLevel:
+      return "level";
+    case Pattern::kOrbit:
+      return "orbit";
+    case Pattern::kFigureEight:
+      return "figure-eight";
+    case Pattern::kRandom:
+      return "random";
+  }
+  return "unknown";
+}
+
+std::optional<Pattern> ParsePattern(std::string_view name) {
+  for (Pattern p : kAllPatterns)
+    if (name == ToString(p)) return p;
+  return std::nullopt;
+}
+
+double StickForRate(int axis, double rate_radps) {
+  const control::StickShaping shaping = aircraft::F16StickShaping();
+  const auto rate_of = [&](double stick) {
+    control::StickInput input;
+    (axis == 0 ? input.roll : axis == 1 ? input.pitch : input.yaw) = stick;
+    return control::ShapeStick(shaping, input)[axis];
+  };
+  const double max_rate = rate_of(1.0);
+  const double wanted = std::clamp(std::fabs(rate_radps), 0.0, max_rate);
+  // Below this the wish is rounding noise; inverting it would sit on the dead zone's edge.
+  if (wanted < kNegligibleRateRadps) return 0.0;
+  // The shaping is odd and increasing in the deflection: bisect on 0..1.
+  double low = 0.0, high = 1.0;
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (low + high);
+    (rate_of(mid) < wanted ? low : high) = mid;
+  }
+  return std::copysign(high, rate_radps);
+}
+
+PatternPilot::PatternPilot(Pattern pattern, std::uint32_t seed)
+    : pattern_(pattern), random_(seed) {}
+
+control::StickInput PatternPilot::Hold(const wire::EntitySample& own, double bank_rad) const {
+  const math::EulerZyx euler = math::EulerFromQuat(own.q_ned_from_body);
+  const double speed = std::max(own.velocity_ned_mps.norm(), 1.0);
+  const double flight_path = std::asin(std::clamp(-own.velocity_ned_mps.z() / speed, -1.0, 1.0));
+  const double altitude = -own.position_ned_m.z();
+
+  const double max_roll = units::DegToRad(kMaxRollRateDegS);
+  const double max_pitch = units::DegToRad(kMaxPitchRateDegS);
+  const double roll_rate =
+      std::clamp(kBankGain * Wrap(bank_rad - euler.roll_rad), -max_roll, max_roll);
+  // A level turn needs pitch rate omega * sin(bank), omega = g tan(bank) / V; on top of
+  // it, steer the flight path toward the altitude (more pull the more the bank).
+  const double bank = std::clamp(euler.roll_rad, -1.2, 1.2);
+  const double turn = kGravityMps2 * std::tan(bank) / speed * std::sin(bank);
+  const double wanted_path =
+      std::clamp(kAltitudeGain * (altitude_m_ - altitude), -kMaxFlightPathRad, kMaxFlightPathRad);
+  const double pitch_rate = std::clamp(
+      turn + kFlightPathGain * (wanted_path - flight_path) / std::max(std::cos(bank), 0.5),
+      -max_pitch, max_pitch);
+
+  control::StickInput stick;
+  stick.roll = StickForRate(0, roll_rate);
+  stick.pitch = StickForRate(1, pitch_rate);
+  stick.yaw = 0.0;
+  stick.throttle = throttle_;
+  return stick;
+}
+
+control::StickInput PatternPilot::Next(const wire::EntitySample& own, double dt_s) {
+  const math::EulerZyx euler = math::EulerFromQuat(own.q_ned_from_body);
+  if (!started_) {
+    started_ = true;
+    altitude_m_ = -own.position_ned_m.z();
+    throttle_ = std::clamp(own.throttle, 0.0, 1.0);
+    last_heading_rad_ = euler.yaw_rad;
+  }
+  switch (pattern_) {
+    case Pattern::kLevel:
+      return Hold(own, 0.0);
+    case Pattern::kOrbit:
+      return Hold(own, units::DegToRad(kOrbitBankDeg));
+    case Pattern::kFigureEight: {
+      turned_rad_ += Wrap(euler.yaw_rad - last_heading_rad_);
+      last_heading_rad_ = euler.yaw_rad;
+      // One full circle each way: reverse once the heading has come all the way round.
+      if (std::fabs(turned_rad_) >= 2.0 * std::numbers::pi) {
+        direction_ = -direction_;
+        turned_rad_ = 0.0;
+      }
+      return Hold(own, direction_ * units::DegToRad(kFigureEightBankDeg));
+    }
+    case Pattern::kRandom: {
+      random_left_s_ -= dt_s;
+      if (random_left_s_ <= 0.0) {
+        std::uniform_real_distribution<double> deflection(-kRandomMaxStick, kRandomMaxStick);
+        random_stick_.roll = deflection(random_);
+        random_stick_.pitch = 0.5 * deflection(random_);
+        random_stick_.yaw = deflection(random_);
+        random_left_s_ = kRandomHoldS;
+      }
+      // Outside the envelope the level autopilot takes over until the aircraft is back
+      // inside, so the dice never fly it into the ground or upside down.
+      const double altitude = -own.position_ned_m.z();
+      if (std::fabs(euler.roll_rad) > units::DegToRad(kRandomBankLimitDeg) ||
+          std::fabs(euler.pitch_rad) > units::DegToRad(kRandomPitchLimitDeg) ||
+          std::fabs(altitude - altitude_m_) > kRandomAltitudeBandM)
+        return Hold(own, 0.0);
+      control::StickInput stick = random_stick_;
+      stick.throttle = throttle_;
+      return stick;
+    }
+  }
+  return {};
+}
+
+}  // namespace sortie::bot

@@ -1,0 +1,79 @@
+// The flying of one scripted pilot: from its own aircraft's latest state (as decoded
+// from a snapshot) to the next stick input, for the patterns sortie-bot offers. Plain
+// values and pure logic (no clocks, no I/O: time comes in as the input interval), so
+// the same seed and the same states give the same inputs. One pilot per object; any
+// thread, one at a time.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string_view>
+
+#include "shared/control/stick_shaping.h"
+#include "shared/wire/entity_state.h"
+
+namespace sortie::bot {
+
+enum class Pattern {
+  kLevel,        // wings level at the altitude it started at (small corrections)
+  kOrbit,        // a constant 30 degree bank to the right, holding altitude
+  kFigureEight,  // 45 degrees of bank, reversed after each full circle
+  kRandom,       // random stick from a fixed seed, bounded, inside an envelope
+};
+
+inline constexpr Pattern kAllPatterns[] = {Pattern::kLevel, Pattern::kOrbit, Pattern::kFigureEight,
+                                           Pattern::kRandom};
+
+const char* ToString(Pattern pattern);  // "level", "orbit", "figure-eight", "random"
+// One of the names above; nothing for anything else ("mixed" is the caller's business).
+std::optional<Pattern> ParsePattern(std::string_view name);
+
+// Bounds of the pattern's commands, so that no pattern flies anything violent.
+inline constexpr double kMaxRollRateDegS = 20.0;
+inline constexpr double kMaxPitchRateDegS = 8.0;
+inline constexpr double kRandomMaxStick = 0.3;
+// The random pattern's envelope: beyond any of these the level autopilot flies.
+inline constexpr double kRandomBankLimitDeg = 60.0;
+inline constexpr double kRandomPitchLimitDeg = 20.0;
+inline constexpr double kRandomAltitudeBandM = 500.0;  // about the starting altitude
+inline constexpr double kRandomHoldS = 0.5;            // a random stick position is held this long
+
+class PatternPilot {
+ public:
+  // `seed` only matters for kRandom (fixed per pilot, so runs repeat).
+  PatternPilot(Pattern pattern, std::uint32_t seed);
+
+  // The stick for the next `dt_s` seconds given the aircraft's latest state. The first
+  // call fixes the altitude to hold and the throttle (held as the aircraft had it).
+  // Every value returned is within the stick's range.
+  control::StickInput Next(const wire::EntitySample& own, double dt_s);
+
+  Pattern GetPattern() const { return pattern_; }
+  // Figure-eight: the bank's sign now (+1 right, -1 left); 1 for the others.
+  int TurnDirection() const { return direction_; }
+
+ private:
+  // Stick toward a bank angle while holding the starting altitude.
+  control::StickInput Hold(const wire::EntitySample& own, double bank_rad) const;
+
+  Pattern pattern_;
+  std::mt19937 random_;
+  bool started_ = false;
+  double altitude_m_ = 0.0;
+  double throttle_ = 0.0;
+  // Figure-eight: heading turned since the last reversal.
+  int direction_ = 1;
+  double last_heading_rad_ = 0.0;
+  double turned_rad_ = 0.0;
+  // Random: the current stick and how long it is still held.
+  control::StickInput random_stick_;
+  double random_left_s_ = 0.0;
+};
+
+// The stick deflection (-1..1) that makes the F-16's stick shaping command `rate_radps`
+// about `axis` (0 roll, 1 pitch, 2 yaw); the rate is clamped to what full stick gives,
+// and below 1e-4 rad/s (rounding noise) the stick stays centred.
+double StickForRate(int axis, double rate_radps);
+
+}  // namespace sortie::bot

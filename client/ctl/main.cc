@@ -1,0 +1,188 @@
+// sortie-ctl: the instructor's command line. Creates, lists, starts, pauses, resumes and
+// ends sessions, shows a session's aircraft, and freezes, repositions or removes them.
+// Exit codes: 0 done, 1 the server refused (the error code and message are printed) or
+// could not be reached, or the instructor token could not be read, 2 bad usage.
+#include <CLI/CLI.hpp>
+#include <charconv>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "client/ctl/commands.h"
+#include "shared/common/instructor_token.h"
+
+namespace {
+
+using namespace sortie;
+
+// "LAT,LON,ALT" in degrees and metres.
+std::expected<v1::Geodetic, Error> ParseOrigin(const std::string& text) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    double value = 0.0;
+    const char* first = text.data() + start;
+    const char* last = text.data() + comma;
+    const auto [end, ec] = std::from_chars(first, last, value);
+    if (ec != std::errc() || end != last || first == last)
+      return std::unexpected(Error{"--origin: '" + text + "' is not LAT,LON,ALT (three numbers)"});
+    values.push_back(value);
+    start = comma + 1;
+  }
+  if (values.size() != 3)
+    return std::unexpected(Error{"--origin: '" + text + "' is not LAT,LON,ALT (three numbers)"});
+  v1::Geodetic g;
+  g.set_latitude_deg(values[0]);
+  g.set_longitude_deg(values[1]);
+  g.set_altitude_m(values[2]);
+  return g;
+}
+
+int Run(int argc, char** argv) {
+  CLI::App app{"sortie-ctl: the instructor's command line for a Sortie range server"};
+  app.fallthrough();  // --server, --token and --db may follow the command too
+  app.require_subcommand(1);
+  std::string server = "127.0.0.1:" + std::to_string(link::kDefaultPort), token,
+              database = "./sortie.db";
+  app.add_option("--server", server, "range server host:port (default 127.0.0.1:47800)");
+  auto* token_opt =
+      app.add_option("--token", token, "instructor token (default: read from <db>.token)");
+  app.add_option("--db", database,
+                 "the server's database; the token is read from <db>.token (default ./sortie.db)");
+
+  std::uint32_t session_id = 0, entity_id = 0, hz = 0;
+
+  CLI::App* session = app.add_subcommand("session", "create, list, run and inspect sessions");
+  session->require_subcommand(1);
+  CLI::App* create =
+      session->add_subcommand("create", "create a session (prints its id and join code)");
+  std::string name, join_code, crash_policy, origin;
+  std::uint32_t snapshot_rate = 0, sample_rate = 0;
+  create->add_option("--name", name, "session name");
+  create->add_option("--join-code", join_code,
+                     "the code trainees join with (default: generated, 6 digits)");
+  create->add_option("--snapshot-rate", snapshot_rate,
+                     "snapshots per second, 10..250 (default 60)");
+  create->add_option("--sample-rate", sample_rate,
+                     "recorded samples per second per aircraft, 1..250 (default 50)");
+  create->add_option("--crash-policy", crash_policy, "respawn or remove (default respawn)")
+      ->check(CLI::IsMember({"respawn", "remove"}));
+  create->add_option("--origin", origin, "range origin LAT,LON,ALT (degrees, degrees, metres)");
+  CLI::App* list = session->add_subcommand("list", "list the server's sessions");
+  struct Verb {
+    const char* name;
+    ctl::SessionVerb verb;
+    CLI::App* command = nullptr;
+  };
+  std::vector<Verb> verbs = {{"start", ctl::SessionVerb::kStart},
+                             {"pause", ctl::SessionVerb::kPause},
+                             {"resume", ctl::SessionVerb::kResume},
+                             {"end", ctl::SessionVerb::kEnd}};
+  for (Verb& v : verbs) {
+    v.command = session->add_subcommand(v.name, std::string(v.name) + " a session");
+    v.command->add_option("ID", session_id, "session id")->required();
+  }
+  CLI::App* status = session->add_subcommand("status", "state, tick and aircraft of a session");
+  status->add_option("ID", session_id, "session id")->required();
+  CLI::App* rate = session->add_subcommand("snapshot-rate", "change a session's snapshot rate");
+  rate->add_option("ID", session_id, "session id")->required();
+  rate->add_option("HZ", hz, "snapshots per second, 10..250")->required();
+
+  CLI::App* aircraft =
+      app.add_subcommand("aircraft", "freeze, release, reposition or remove an aircraft");
+  aircraft->require_subcommand(1);
+  CLI::App* freeze = aircraft->add_subcommand("freeze", "hold an aircraft where it is");
+  CLI::App* unfreeze = aircraft->add_subcommand("unfreeze", "release a frozen aircraft");
+  CLI::App* remove = aircraft->add_subcommand("remove", "take an aircraft out of the session");
+  CLI::App* reposition =
+      aircraft->add_subcommand("reposition", "put an aircraft straight and level somewhere else");
+  for (CLI::App* c : {freeze, unfreeze, remove, reposition}) {
+    c->add_option("SESSION", session_id, "session id")->required();
+    c->add_option("ENTITY", entity_id, "aircraft (entity) id")->required();
+  }
+  double north = 0.0, east = 0.0, altitude = 0.0, heading = 0.0, airspeed = 0.0;
+  reposition->add_option("--north", north, "metres north of the range origin")->required();
+  reposition->add_option("--east", east, "metres east of the range origin")->required();
+  reposition->add_option("--altitude", altitude, "metres above mean sea level")->required();
+  reposition->add_option("--heading", heading, "degrees clockwise from north")->required();
+  reposition->add_option("--airspeed", airspeed, "metres per second")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help (on the program or a command) is a "successful" parse error: CLI11 prints
+    // the right help text.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "sortie-ctl: " << e.what() << "\n";
+    return 2;
+  }
+
+  auto endpoint = link::ParseEndpoint(server);
+  if (!endpoint) {
+    std::cerr << "sortie-ctl: --server: " << endpoint.error().message << "\n";
+    return 2;
+  }
+  v1::CreateSession create_request;
+  if (create->parsed()) {
+    create_request.set_name(name);
+    create_request.set_join_code(join_code);
+    create_request.set_snapshot_rate_hz(snapshot_rate);
+    create_request.set_sample_rate_hz(sample_rate);
+    create_request.set_crash_policy(crash_policy == "remove"    ? v1::CRASH_POLICY_REMOVE
+                                    : crash_policy == "respawn" ? v1::CRASH_POLICY_RESPAWN
+                                                                : v1::CRASH_POLICY_UNSPECIFIED);
+    if (!origin.empty()) {
+      auto g = ParseOrigin(origin);
+      if (!g) {
+        std::cerr << "sortie-ctl: " << g.error().message << "\n";
+        return 2;
+      }
+      *create_request.mutable_range_origin() = *g;
+    }
+  }
+
+  boost::asio::io_context io;
+  const auto token_source = [&]() -> std::expected<std::string, Error> {
+    if (token_opt->count()) return token;
+    auto read = ReadToken(TokenPathFor(database));
+    if (!read) return std::unexpected(read.error().WithContext("pass --token or --db"));
+    return read;
+  };
+  ctl::Controller controller(io, *endpoint, token_source, std::cout, std::cerr);
+
+  if (create->parsed()) return controller.CreateSession(create_request);
+  if (list->parsed()) return controller.ListSessions();
+  for (const Verb& v : verbs)
+    if (v.command->parsed()) return controller.ChangeSession(session_id, v.verb);
+  if (status->parsed()) return controller.Status(session_id);
+  if (rate->parsed()) return controller.SetSnapshotRate(session_id, hz);
+  if (freeze->parsed()) return controller.Freeze(session_id, entity_id, true);
+  if (unfreeze->parsed()) return controller.Freeze(session_id, entity_id, false);
+  if (remove->parsed()) return controller.Remove(session_id, entity_id);
+  if (reposition->parsed()) {
+    v1::InstructorCommand::Reposition where;
+    where.set_entity_id(entity_id);
+    where.set_north_m(north);
+    where.set_east_m(east);
+    where.set_altitude_m(altitude);
+    where.set_heading_deg(heading);
+    where.set_airspeed_mps(airspeed);
+    return controller.Reposition(session_id, where);
+  }
+  std::cerr << "sortie-ctl: no command given\n" << app.help();
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Library code does not throw; this catches what the standard library or CLI11 might
+  // (std::bad_alloc, a misconfigured option) so the exit is still a one-line error.
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "sortie-ctl: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,408 @@
+#include "server/net/range_server.h"
+
+#include <cmath>
+#include <random>
+
+#include <spdlog/spdlog.h>
+
+#include "shared/control/stick_shaping.h"
+#include "shared/math/units.h"
+
+namespace sortie::server {
+
+namespace asio = boost::asio;
+using asio::ip::tcp;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr std::size_t kMaxNameLength = 64;
+constexpr std::size_t kMaxJoinCodeLength = 16;
+constexpr double kMinSpawnAirspeedMps = 80.0;
+constexpr double kMaxSpawnAirspeedMps = 400.0;
+
+// Compares secrets in time independent of where they first differ.
+bool SameSecret(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+std::string GeneratedJoinCode() {
+  static thread_local std::mt19937 random{std::random_device{}()};
+  return std::to_string(100000 + random() % 900000);
+}
+
+std::expected<aircraft::F16Trim, Error> TrimFor(const aircraft::F16Model& model, double airspeed_mps, double altitude_m) {
+  aircraft::F16TrimRequest request;
+  request.airspeed_mps = airspeed_mps;
+  request.altitude_m = altitude_m;
+  return aircraft::TrimF16(model, request);
+}
+
+}  // namespace
+
+RangeServer::RangeServer(asio::io_context& io, RangeServerOptions options, const aircraft::F16Model& model,
+                         SessionLog& log, std::uint32_t first_session_id)
+    : io_(io),
+      options_(std::move(options)),
+      model_(model),
+      acceptor_(io),
+      heartbeat_timer_(io),
+      simulation_(model, log,
+                  SimulationOptions{first_session_id,
+                                    static_cast<std::uint64_t>(options_.reconnect_grace.count()),
+                                    options_.server_version}) {}
+
+RangeServer::~RangeServer() {
+  stopping_ = true;
+  if (simulation_thread_.joinable()) simulation_thread_.join();
+}
+
+std::expected<void, Error> RangeServer::Listen() {
+  boost::system::error_code ec;
+  const auto address = asio::ip::make_address(options_.listen_address, ec);
+  if (ec) return std::unexpected(Error{"--listen: '" + options_.listen_address + "' is not an IP address"});
+  const tcp::endpoint endpoint(address, options_.port);
+  acceptor_.open(endpoint.protocol(), ec);
+  if (!ec) acceptor_.set_option(tcp::acceptor::reuse_address(true), ec);
+  if (!ec) acceptor_.bind(endpoint, ec);
+  if (!ec) acceptor_.listen(asio::socket_base::max_listen_connections, ec);
+  if (ec)
+    return std::unexpected(Error{"cannot listen on " + options_.listen_address + ":" + std::to_string(options_.port) +
+                                 ": " + ec.message()});
+  port_ = acceptor_.local_endpoint().port();
+  return {};
+}
+
+void RangeServer::Start() {
+  Accept();
+  SweepHeartbeats();
+  simulation_thread_ = std::thread([this] { SimulationLoop(); });
+}
+
+void RangeServer::Stop() { stopping_ = true; }
+
+void RangeServer::NotifyRecorderFailure(const std::string& message) {
+  std::lock_guard lock(inbound_mutex_);
+  inbound_.push_back({0, 0, RecorderFailure{message}});
+}
+
+TickStats RangeServer::TickStatsCopy() const {
+  std::lock_guard lock(stats_mutex_);
+  return tick_stats_;
+}
+
+SimulationStats RangeServer::SimulationStatsCopy() const {
+  std::lock_guard lock(stats_mutex_);
+  return simulation_stats_;
+}
+
+void RangeServer::Accept() {
+  acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
+    if (ec) {
+      if (ec != asio::error::operation_aborted) spdlog::warn("accept failed: {}", ec.message());
+      if (acceptor_.is_open()) Accept();
+      return;
+    }
+    const ConnectionId id = next_connection_id_++;
+    auto connection = std::make_shared<Connection>(id, std::move(socket), *this, options_.limits);
+    connections_.emplace(id, connection);
+    connection_count_ = connections_.size();
+    spdlog::info("connection {} from {}", id, connection->Peer());
+    connection->Start();
+    if (connections_.size() > options_.max_connections)
+      connection->Fail(v1::ERROR_CODE_SERVER_FULL,
+                       "the server takes at most " + std::to_string(options_.max_connections) + " connections");
+    Accept();
+  });
+}
+
+void RangeServer::SweepHeartbeats() {
+  heartbeat_timer_.expires_after(std::chrono::seconds(1));
+  heartbeat_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (ec) return;
+    const auto now = Clock::now();
+    std::vector<std::shared_ptr<Connection>> idle;
+    for (auto& [id, c] : connections_)
+      if (c->Open() && now - c->LastReceive() > options_.heartbeat_timeout) idle.push_back(c);
+    for (auto& c : idle)
+      c->Fail(v1::ERROR_CODE_TIMEOUT, "nothing received for " + std::to_string(options_.heartbeat_timeout.count()) +
+                                          " ms (send a Ping at least every heartbeat interval)");
+    SweepHeartbeats();
+  });
+}
+
+void RangeServer::Forward(Connection& connection, std::uint32_t request_id, decltype(Inbound::body) body) {
+  std::lock_guard lock(inbound_mutex_);
+  inbound_.push_back({connection.Id(), request_id, std::move(body)});
+}
+
+void RangeServer::ReplyNow(Connection& connection, std::uint32_t request_id, v1::ServerMessage message) {
+  message.set_request_id(request_id);
+  connection.SendReliable(std::make_shared<const std::string>(wire::EncodeFrame(message)));
+}
+
+void RangeServer::ReplyError(Connection& connection, std::uint32_t request_id, v1::ErrorCode code,
+                             const std::string& text) {
+  spdlog::info("connection {} ({}): {} {}", connection.Id(), connection.client_name, v1::ErrorCode_Name(code), text);
+  v1::ServerMessage m;
+  m.mutable_error()->set_code(code);
+  m.mutable_error()->set_message(text);
+  ReplyNow(connection, request_id, std::move(m));
+}
+
+void RangeServer::OnHello(Connection& c, const v1::ClientMessage& message) {
+  const v1::Hello& hello = message.hello();
+  const std::uint32_t rid = message.request_id();
+  // Every refusal of a Hello is fatal: the connection has no role to continue with.
+  if (hello.protocol_version() != 1)
+    return c.Fail(v1::ERROR_CODE_UNSUPPORTED_VERSION,
+                  "protocol version " + std::to_string(hello.protocol_version()) + " is not supported (this server speaks 1)",
+                  rid);
+  if (hello.role() != v1::ROLE_INSTRUCTOR && hello.role() != v1::ROLE_TRAINEE && hello.role() != v1::ROLE_OBSERVER)
+    return c.Fail(v1::ERROR_CODE_NOT_AUTHENTICATED, "Hello.role must be instructor, trainee or observer", rid);
+  if (hello.role() == v1::ROLE_INSTRUCTOR && !SameSecret(hello.credentials(), options_.instructor_token))
+    return c.Fail(v1::ERROR_CODE_NOT_AUTHENTICATED, "wrong instructor token", rid);
+  if (hello.client_name().size() > kMaxNameLength)
+    return c.Fail(v1::ERROR_CODE_INVALID_ARGUMENT, "Hello.client_name is longer than 64 characters", rid);
+  c.authenticated = true;
+  c.role = hello.role();
+  c.client_name = hello.client_name().empty() ? "client-" + std::to_string(c.Id()) : hello.client_name();
+  spdlog::info("connection {} is {} '{}'", c.Id(), v1::Role_Name(c.role), c.client_name);
+  v1::ServerMessage reply;
+  v1::Welcome* welcome = reply.mutable_welcome();
+  welcome->set_server_version(options_.server_version);
+  welcome->set_protocol_version(1);
+  welcome->set_tick_rate_hz(1000);
+  welcome->set_client_id(static_cast<std::uint32_t>(c.Id()));
+  welcome->set_heartbeat_timeout_ms(static_cast<std::uint32_t>(options_.heartbeat_timeout.count()));
+  if (summaries_)
+    for (const auto& s : *summaries_) *welcome->add_sessions() = s;
+  ReplyNow(c, message.request_id(), std::move(reply));
+  Forward(c, 0, ConnectionOpened{c.role, c.client_name});
+  if (!hello.resume_token().empty()) {
+    if (c.role != v1::ROLE_TRAINEE)
+      return ReplyError(c, message.request_id(), v1::ERROR_CODE_INVALID_ARGUMENT, "only a trainee resumes an aircraft");
+    Forward(c, message.request_id(), ResumeRequest{hello.resume_token()});
+  }
+}
+
+void RangeServer::OnFrame(Connection& c, std::string_view payload) {
+  v1::ClientMessage m;
+  if (!m.ParseFromArray(payload.data(), static_cast<int>(payload.size())))
+    return c.Fail(v1::ERROR_CODE_MALFORMED_FRAME, "frame of " + std::to_string(payload.size()) +
+                                                      " bytes does not parse as a ClientMessage");
+  if (!c.authenticated) {
+    if (m.body_case() == v1::ClientMessage::kHello) return OnHello(c, m);
+    return c.Fail(v1::ERROR_CODE_NOT_AUTHENTICATED, "the first message must be Hello");
+  }
+  const std::uint32_t rid = m.request_id();
+  switch (m.body_case()) {
+    case v1::ClientMessage::kHello:
+      return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT, "Hello was already received on this connection");
+    case v1::ClientMessage::kPing: {
+      v1::ServerMessage reply;
+      reply.mutable_pong()->set_client_time_us(m.ping().client_time_us());
+      if (summaries_)
+        for (const auto& s : *summaries_)
+          if (s.session_id() == c.session) reply.mutable_pong()->set_server_tick(s.tick());
+      return ReplyNow(c, rid, std::move(reply));
+    }
+    case v1::ClientMessage::kListSessions: {
+      v1::ServerMessage reply;
+      auto* list = reply.mutable_session_list();
+      if (summaries_)
+        for (const auto& s : *summaries_) *list->add_sessions() = s;
+      return ReplyNow(c, rid, std::move(reply));
+    }
+    case v1::ClientMessage::kCreateSession: {
+      if (c.role != v1::ROLE_INSTRUCTOR)
+        return ReplyError(c, rid, v1::ERROR_CODE_PERMISSION_DENIED, "only an instructor may create a session");
+      const v1::CreateSession& r = m.create_session();
+      CreateSessionRequest request;
+      range::SessionConfig& config = request.config;
+      config.name = r.name().empty() ? "session" : r.name();
+      if (config.name.size() > kMaxNameLength)
+        return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT, "CreateSession.name is longer than 64 characters");
+      config.origin = r.has_range_origin() ? geodesy::Geodetic{r.range_origin().latitude_deg(),
+                                                                r.range_origin().longitude_deg(),
+                                                                r.range_origin().altitude_m()}
+                                           : options_.default_origin;
+      auto origin = geodesy::RangeOrigin::Make(config.origin);
+      if (!origin) return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT, "CreateSession." + origin.error().message);
+      config.join_code = r.join_code().empty() ? GeneratedJoinCode() : r.join_code();
+      if (config.join_code.size() > kMaxJoinCodeLength)
+        return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT, "CreateSession.join_code is longer than 16 characters");
+      config.snapshot_rate_hz = r.snapshot_rate_hz() == 0 ? range::kDefaultSnapshotRateHz : r.snapshot_rate_hz();
+      if (config.snapshot_rate_hz < range::kMinSnapshotRateHz || config.snapshot_rate_hz > range::kMaxSnapshotRateHz)
+        return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT, "CreateSession.snapshot_rate_hz must be within 10..250");
+      config.sample_rate_hz = r.sample_rate_hz() == 0 ? range::kDefaultSampleRateHz : r.sample_rate_hz();
+      if (config.sample_rate_hz > 250)
+        return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT, "CreateSession.sample_rate_hz must be within 1..250");
+      config.crash_policy = r.crash_policy() == v1::CRASH_POLICY_REMOVE ? range::CrashPolicy::kRemove
+                                                                         : range::CrashPolicy::kRespawn;
+      config.spawn_airspeed_mps = r.spawn_airspeed_mps() == 0.0 ? 160.0 : r.spawn_airspeed_mps();
+      config.spawn_altitude_m = r.spawn_altitude_m() == 0.0 ? 3000.0 : r.spawn_altitude_m();
+      if (!std::isfinite(config.spawn_airspeed_mps) || config.spawn_airspeed_mps < kMinSpawnAirspeedMps ||
+          config.spawn_airspeed_mps > kMaxSpawnAirspeedMps)
+        return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT, "CreateSession.spawn_airspeed_mps must be within 80..400");
+      if (!std::isfinite(config.spawn_altitude_m) || config.spawn_altitude_m < config.origin.altitude_m + 300.0 ||
+          config.spawn_altitude_m > 15000.0)
+        return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT,
+                          "CreateSession.spawn_altitude_m must be 300 m above the range origin and below 15000 m");
+      auto trim = TrimFor(model_, config.spawn_airspeed_mps, config.spawn_altitude_m);
+      if (!trim) return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT, "spawn: " + trim.error().message);
+      request.origin = std::move(*origin);
+      request.spawn_trim = *trim;
+      return Forward(c, rid, std::move(request));
+    }
+    case v1::ClientMessage::kJoinSession: {
+      const v1::JoinSession& r = m.join_session();
+      if (c.role == v1::ROLE_TRAINEE) {
+        if (r.aircraft_type() != v1::AIRCRAFT_TYPE_F16 && r.aircraft_type() != v1::AIRCRAFT_TYPE_UNSPECIFIED)
+          return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT,
+                            v1::AircraftType_Name(r.aircraft_type()) + " is not flyable yet (only AIRCRAFT_TYPE_F16)");
+      }
+      return Forward(c, rid, JoinSessionRequest{r.session_id(), r.join_code(), r.callsign(), r.station_id()});
+    }
+    case v1::ClientMessage::kLeaveSession:
+      return Forward(c, rid, LeaveSessionRequest{m.leave_session().session_id()});
+    case v1::ClientMessage::kPilotInput: {
+      if (c.role != v1::ROLE_TRAINEE)
+        return ReplyError(c, rid, v1::ERROR_CODE_PERMISSION_DENIED, "only a trainee flies an aircraft");
+      if (c.entity == 0)
+        return ReplyError(c, rid, v1::ERROR_CODE_NOT_IN_SESSION,
+                          "no aircraft to fly: join a session first (or the aircraft was removed)");
+      const v1::PilotInput& p = m.pilot_input();
+      const auto stick = control::ValidateStick({p.stick_roll(), p.stick_pitch(), p.stick_yaw(), p.throttle()});
+      if (!stick) return ReplyError(c, rid, v1::ERROR_CODE_INVALID_INPUT, Describe(stick.error()));
+      return Forward(c, rid, InputRequest{range::PilotInput{p.sequence(), *stick, p.trigger(), p.buttons()}});
+    }
+    case v1::ClientMessage::kInstructorCommand: {
+      if (c.role != v1::ROLE_INSTRUCTOR)
+        return ReplyError(c, rid, v1::ERROR_CODE_PERMISSION_DENIED,
+                          "instructor commands need the instructor role (this connection is " +
+                              v1::Role_Name(c.role) + ")");
+      const v1::InstructorCommand& command = m.instructor_command();
+      CommandRequest request{command.session_id(), command, {}};
+      if (command.has_reposition()) {
+        const auto& r = command.reposition();
+        for (double v : {r.north_m(), r.east_m(), r.altitude_m(), r.heading_deg(), r.airspeed_mps()})
+          if (!std::isfinite(v))
+            return ReplyError(c, rid, v1::ERROR_CODE_INVALID_INPUT, "Reposition fields must be finite");
+        if (std::fabs(r.north_m()) > 500e3 || std::fabs(r.east_m()) > 500e3)
+          return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT, "Reposition: more than 500 km from the origin");
+        auto trim = TrimFor(model_, r.airspeed_mps(), r.altitude_m());
+        if (!trim) return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT, "Reposition: " + trim.error().message);
+        request.reposition_trim = *trim;
+      }
+      return Forward(c, rid, std::move(request));
+    }
+    case v1::ClientMessage::BODY_NOT_SET:
+      return c.Fail(v1::ERROR_CODE_UNKNOWN_MESSAGE, "message without a known body (a newer protocol?)");
+  }
+}
+
+void RangeServer::OnClosed(Connection& c, const std::string& reason) {
+  spdlog::info("connection {} ({}) closed: {}", c.Id(), c.client_name, reason);
+  if (c.session != 0) members_[c.session].erase(c.Id());
+  if (c.authenticated) Forward(c, 0, ConnectionClosed{});
+  // Keep the object alive until this handler returns: post the erase.
+  asio::post(io_, [this, id = c.Id()] {
+    connections_.erase(id);
+    connection_count_ = connections_.size();
+  });
+}
+
+void RangeServer::Apply(Outbound out) {
+  for (Outbound::Reply& r : out.replies) {
+    const auto it = connections_.find(r.connection);
+    if (it == connections_.end()) continue;
+    it->second->SendReliable(std::move(r.frame));
+    if (r.close_after) it->second->CloseAfterFlush("closed by the server");
+  }
+  for (const Outbound::Membership& m : out.memberships) {
+    const auto it = connections_.find(m.connection);
+    if (it == connections_.end()) continue;
+    Connection& c = *it->second;
+    if (c.session != 0) members_[c.session].erase(c.Id());
+    c.session = m.session;
+    c.entity = m.entity;
+    if (m.session != 0) members_[m.session].insert(c.Id());
+  }
+  for (Outbound::Broadcast& b : out.broadcasts) {
+    const auto members = members_.find(b.session);
+    if (members == members_.end()) continue;
+    for (ConnectionId id : members->second) {
+      const auto it = connections_.find(id);
+      if (it == connections_.end()) continue;
+      if (b.instructors_only && it->second->role != v1::ROLE_INSTRUCTOR) continue;
+      if (b.snapshot)
+        it->second->SendSnapshot(b.frame);
+      else
+        it->second->SendReliable(b.frame);
+    }
+  }
+  if (out.summaries) summaries_ = std::move(out.summaries);
+}
+
+void RangeServer::SimulationLoop() {
+  constexpr auto kTick = std::chrono::milliseconds(1);
+  auto next = Clock::now();
+  std::uint64_t loop_tick = 0;
+  std::vector<Inbound> requests;
+  TickStats local;
+  for (;;) {
+    auto now = Clock::now();
+    if (now < next) {
+      std::this_thread::sleep_until(next);
+      now = Clock::now();
+    }
+    // Behind by more than the loop may catch up: skip ticks, count them.
+    const auto behind = (now - next) / kTick;
+    if (behind > options_.max_catchup_ticks) {
+      const auto skipped = behind - options_.max_catchup_ticks;
+      next += skipped * kTick;
+      local.skipped_ticks += static_cast<std::uint64_t>(skipped);
+    }
+    if (now - next > kTick) ++local.late_ticks;
+    const auto started = Clock::now();
+
+    {
+      std::lock_guard lock(inbound_mutex_);
+      requests.swap(inbound_);
+    }
+    for (Inbound& r : requests) simulation_.Handle(std::move(r));
+    requests.clear();
+    const bool stopping = stopping_.load();
+    if (stopping) simulation_.EndAllSessions("server shutting down");
+    simulation_.Tick(loop_tick++);
+    Outbound out = simulation_.TakeOutbound();
+    if (!out.Empty()) asio::post(io_, [this, out = std::move(out)]() mutable { Apply(std::move(out)); });
+
+    const auto compute = Clock::now() - started;
+    ++local.ticks;
+    local.AddCompute(static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(compute).count()));
+    if (local.ticks % 1000 == 0 || stopping) {
+      std::lock_guard lock(stats_mutex_);
+      tick_stats_ = local;
+      simulation_stats_ = simulation_.Stats();
+    }
+    if (stopping) break;
+    next += kTick;
+  }
+  // The last batch is queued; now tell every client and close the listener.
+  asio::post(io_, [this] {
+    boost::system::error_code ignored;
+    acceptor_.close(ignored);
+    heartbeat_timer_.cancel();
+    std::vector<std::shared_ptr<Connection>> all;
+    for (auto& [id, c] : connections_) all.push_back(c);
+    for (auto& c : all) c->Fail(v1::ERROR_CODE_SERVER_SHUTTING_DOWN, "the server is shutting down");
+  });
+  simulation_done_ = true;
+}
+
+}  // namespace sortie::server

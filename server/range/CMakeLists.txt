@@ -1,0 +1,3 @@
+# sortie_range: the World and range sessions, runnable without a network.
+add_library(sortie_range STATIC world.cc session.cc)
+target_link_libraries(sortie_range PUBLIC sortie_core sortie_wire)

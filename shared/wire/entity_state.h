@@ -1,0 +1,37 @@
+// The replicated state of one entity at one tick, in SI core types: what the server
+// puts in a snapshot for every entity and what a station reads back. Plain value.
+#pragma once
+
+#include <cstdint>
+
+#include "shared/math/types.h"
+
+namespace sortie::wire {
+
+struct EntitySample {
+  std::uint32_t entity_id = 0;
+  math::Vec3 position_ned_m = math::Vec3::Zero();    // range coordinates
+  math::Vec3 velocity_ned_mps = math::Vec3::Zero();
+  math::Quat q_ned_from_body = math::Quat::Identity();
+  math::Vec3 omega_body_radps = math::Vec3::Zero();
+  math::Vec3 surfaces_rad = math::Vec3::Zero();      // elevator, aileron, rudder
+  double throttle = 0.0;                             // 0..1
+  bool afterburner = false;
+  std::uint32_t health = 0;
+  math::Vec3 specific_force_body_mps2 = math::Vec3::Zero();    // accelerometer at the c.g.
+  math::Vec3 angular_accel_body_radps2 = math::Vec3::Zero();
+  std::uint32_t flags = 0;                           // v1::EntityFlag bits
+  std::uint32_t last_input_sequence = 0;
+};
+
+// The quantisation steps of the snapshot encoding (proto/sortie/v1/sortie.proto), so
+// tests and tools can state what a round trip preserves.
+inline constexpr double kPositionStepM = 0.01;
+inline constexpr double kVelocityStepMps = 0.01;
+inline constexpr double kQuaternionScale = 32767.0;
+inline constexpr double kRateStepRadps = 0.001;
+inline constexpr double kSurfaceStepDeg = 0.01;
+inline constexpr double kSpecificForceStepMps2 = 0.001;
+inline constexpr double kAngularAccelStepRadps2 = 0.001;
+
+}  // namespace sortie::wire

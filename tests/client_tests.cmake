@@ -1,0 +1,21 @@
+# Tests of the client side (client/): the link against the real sortie-server (started
+# as a child process on a free port, see support/server_process.h) and against fake
+# servers that misbehave, the bot's patterns, and sortie-ctl and sortie-bot end to end.
+# Included from tests/CMakeLists.txt.
+
+sortie_add_test(client_test
+  SOURCES
+    client/link/histogram_test.cc
+    client/link/endpoint_test.cc
+    client/link/link_test.cc
+    client/link/link_fault_test.cc
+    client/bot/pattern_test.cc
+    client/bot/bot_test.cc
+    client/ctl/ctl_test.cc
+  LIBS sortie_link sortie_bot_cli
+  LABELS integration)
+target_compile_definitions(client_test PRIVATE
+  SORTIE_SERVER_PATH="$<TARGET_FILE:sortie-server>"
+  SORTIE_BOT_PATH="$<TARGET_FILE:sortie-bot>"
+  SORTIE_CTL_PATH="$<TARGET_FILE:sortie-ctl>")
+add_dependencies(client_test sortie-server sortie-bot sortie-ctl)

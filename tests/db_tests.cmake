@@ -1,0 +1,10 @@
+# Tests of the session store and the recorder (db/), against real SQLite files in a
+# per-test temporary directory. Included from tests/CMakeLists.txt.
+
+sortie_add_test(db_test
+  SOURCES
+    db/records_test.cc
+    db/store_test.cc
+    db/recorder_test.cc
+  # SQLiteCpp too: the tests open their own connections to lock, damage or inspect files.
+  LIBS sortie_db SQLiteCpp)

@@ -1,0 +1,448 @@
+// The real sortie-server on 127.0.0.1: a bad-input suite (each case gets its specific
+// error while a healthy client keeps receiving snapshots), pause/resume/end, twenty
+// bots for ten seconds with the session in SQLite, and a kill -9 mid-session. Every
+// wait is bounded; nothing passes or fails on how long something took.
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "db/store.h"
+#include "server/net/asio.h"
+#include "shared/wire/framing.h"
+#include "sortie/v1/sortie.pb.h"
+#include "tests/support/server_process.h"
+
+namespace sortie::server {
+namespace {
+
+namespace asio = boost::asio;
+using asio::ip::tcp;
+using ::testing::HasSubstr;
+using namespace std::chrono_literals;
+
+// A blocking protocol client with bounded reads, for driving the server by hand.
+class RawClient {
+ public:
+  explicit RawClient(std::uint16_t port) : socket_(io_) {
+    socket_.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
+    socket_.set_option(tcp::no_delay(true));
+  }
+
+  void SendBytes(const std::string& bytes) { asio::write(socket_, asio::buffer(bytes)); }
+  void Send(const v1::ClientMessage& m) { SendBytes(wire::EncodeFrame(m)); }
+
+  // The next message, or nothing if none arrived within `timeout` or the connection closed.
+  std::optional<v1::ServerMessage> Next(std::chrono::milliseconds timeout = 5000ms) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      auto frame = reader_.Next();
+      if (frame && *frame) {
+        v1::ServerMessage m;
+        if (!m.ParseFromArray((*frame)->data(), static_cast<int>((*frame)->size()))) return std::nullopt;
+        return m;
+      }
+      if (!frame || closed_ || std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+      ReadSome(deadline);
+    }
+  }
+
+  // The next message satisfying `wanted`, skipping others (snapshots, events).
+  template <class Pred>
+  std::optional<v1::ServerMessage> NextWhere(Pred wanted, std::chrono::milliseconds timeout = 10000ms) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      auto m = Next(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
+      if (!m) return std::nullopt;
+      if (wanted(*m)) return m;
+    }
+    return std::nullopt;
+  }
+
+  std::optional<v1::ServerMessage> NextError() {
+    return NextWhere([](const v1::ServerMessage& m) { return m.has_error(); });
+  }
+  std::optional<v1::Snapshot> NextSnapshot() {
+    auto m = NextWhere([](const v1::ServerMessage& m) { return m.has_snapshot(); });
+    return m ? std::optional<v1::Snapshot>(m->snapshot()) : std::nullopt;
+  }
+
+  // True once the server has closed the connection (reads EOF within the timeout).
+  bool ClosedByServer(std::chrono::milliseconds timeout = 5000ms) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!closed_ && std::chrono::steady_clock::now() < deadline) ReadSome(deadline);
+    return closed_;
+  }
+
+  v1::ServerMessage Hello(v1::Role role, const std::string& credentials = "", std::uint32_t version = 1) {
+    v1::ClientMessage m;
+    m.mutable_hello()->set_protocol_version(version);
+    m.mutable_hello()->set_role(role);
+    m.mutable_hello()->set_credentials(credentials);
+    m.mutable_hello()->set_client_name("integration");
+    Send(m);
+    auto reply = Next();
+    return reply.value_or(v1::ServerMessage{});
+  }
+
+  v1::ServerMessage Request(v1::ClientMessage m) {
+    m.set_request_id(++request_id_);
+    Send(m);
+    auto reply = NextWhere([&](const v1::ServerMessage& r) { return r.request_id() == request_id_; });
+    return reply.value_or(v1::ServerMessage{});
+  }
+
+ private:
+  void ReadSome(std::chrono::steady_clock::time_point deadline) {
+    std::array<char, 8192> buffer;
+    // A bounded read: poll the socket until data or the deadline.
+    socket_.non_blocking(true);
+    boost::system::error_code ec;
+    const std::size_t n = socket_.read_some(asio::buffer(buffer), ec);
+    if (ec == asio::error::would_block) {
+      if (std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(1ms);
+      return;
+    }
+    if (ec) {
+      closed_ = true;
+      return;
+    }
+    reader_.Append(buffer.data(), n);
+  }
+
+  asio::io_context io_;
+  tcp::socket socket_;
+  wire::FrameReader reader_{1 << 20};
+  bool closed_ = false;
+  std::uint32_t request_id_ = 0;
+};
+
+v1::ClientMessage CreateSessionMessage(const std::string& join_code) {
+  v1::ClientMessage m;
+  m.mutable_create_session()->set_name("integration");
+  m.mutable_create_session()->set_join_code(join_code);
+  return m;
+}
+
+v1::ClientMessage Join(std::uint32_t session, const std::string& code, const std::string& callsign) {
+  v1::ClientMessage m;
+  m.mutable_join_session()->set_session_id(session);
+  m.mutable_join_session()->set_join_code(code);
+  m.mutable_join_session()->set_callsign(callsign);
+  m.mutable_join_session()->set_aircraft_type(v1::AIRCRAFT_TYPE_F16);
+  return m;
+}
+
+v1::ClientMessage Input(std::uint32_t sequence, float roll, float pitch = 0.0f, float throttle = 0.5f) {
+  v1::ClientMessage m;
+  auto* p = m.mutable_pilot_input();
+  p->set_sequence(sequence);
+  p->set_stick_roll(roll);
+  p->set_stick_pitch(pitch);
+  p->set_throttle(throttle);
+  return m;
+}
+
+v1::ClientMessage Command(std::uint32_t session, void (*fill)(v1::InstructorCommand&)) {
+  v1::ClientMessage m;
+  m.mutable_instructor_command()->set_session_id(session);
+  fill(*m.mutable_instructor_command());
+  return m;
+}
+
+class ServerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    testing::ServerOptions options;
+    options.binary = SORTIE_SERVER_PATH;
+    options.directory = testing::UniqueTestDirectory(::testing::TempDir(), "server-integration");
+    directory_ = options.directory;
+    options.extra_args = {"--heartbeat-timeout-ms", "60000"};
+    auto server = testing::ServerProcess::Start(options);
+    ASSERT_TRUE(server.has_value()) << server.error();
+    server_.emplace(std::move(*server));
+    instructor_.emplace(server_->Port());
+    ASSERT_TRUE(instructor_->Hello(v1::ROLE_INSTRUCTOR, server_->Token()).has_welcome());
+    const v1::ServerMessage created = instructor_->Request(CreateSessionMessage("777777"));
+    ASSERT_TRUE(created.has_session_info()) << created.DebugString();
+    session_ = created.session_info().session_id();
+    ASSERT_TRUE(instructor_->Request(Command(session_, [](v1::InstructorCommand& c) { c.mutable_start(); })).has_ack());
+  }
+
+  void TearDown() override {
+    instructor_.reset();
+    if (server_ && server_->Running()) {
+      const auto code = server_->Stop();
+      ASSERT_TRUE(code.has_value()) << code.error();
+      EXPECT_EQ(*code, 0) << server_->Log();
+    }
+  }
+
+  // A trainee flying in the session.
+  std::unique_ptr<RawClient> Trainee(const std::string& callsign, std::uint32_t* entity = nullptr) {
+    auto c = std::make_unique<RawClient>(server_->Port());
+    EXPECT_TRUE(c->Hello(v1::ROLE_TRAINEE).has_welcome());
+    const v1::ServerMessage joined = c->Request(Join(session_, "777777", callsign));
+    EXPECT_TRUE(joined.has_joined()) << joined.DebugString();
+    if (entity) *entity = joined.joined().entity_id();
+    return c;
+  }
+
+  std::filesystem::path directory_;
+  std::optional<testing::ServerProcess> server_;
+  std::optional<RawClient> instructor_;
+  std::uint32_t session_ = 0;
+};
+
+TEST_F(ServerTest, EveryBadInputGetsItsErrorWhileOthersFlyOn) {
+  std::uint32_t healthy_entity = 0;
+  auto healthy = Trainee("HEALTHY", &healthy_entity);
+  std::uint32_t sequence = 0;
+  // The healthy client keeps flying between every case; each check asks for a fresh
+  // snapshot whose tick has moved on.
+  std::uint64_t last_tick = 0;
+  const auto still_served = [&] {
+    healthy->Send(Input(++sequence, 0.1f));
+    const auto s = healthy->NextSnapshot();
+    ASSERT_TRUE(s.has_value());
+    EXPECT_GT(s->tick(), last_tick);
+    last_tick = s->tick();
+  };
+  const auto fatal = [&](const std::string& bytes, v1::ErrorCode code, bool hello_first) {
+    RawClient c(server_->Port());
+    if (hello_first) {
+      ASSERT_TRUE(c.Hello(v1::ROLE_TRAINEE).has_welcome());
+    }
+    c.SendBytes(bytes);
+    const auto error = c.NextError();
+    ASSERT_TRUE(error.has_value()) << v1::ErrorCode_Name(code);
+    EXPECT_EQ(error->error().code(), code) << error->error().message();
+    EXPECT_TRUE(error->error().fatal());
+    EXPECT_TRUE(c.ClosedByServer()) << v1::ErrorCode_Name(code);
+    still_served();
+  };
+  still_served();
+
+  // Random bytes: a length prefix of continuation bytes.
+  fatal(std::string(8, static_cast<char>(0xff)), v1::ERROR_CODE_FRAME_TOO_LARGE, false);
+  // A prefix announcing 1 MiB (limit 64 KiB), rejected before the payload.
+  fatal(std::string("\x80\x80\x40", 3), v1::ERROR_CODE_FRAME_TOO_LARGE, false);
+  // A frame of bytes that do not parse as a ClientMessage.
+  fatal(std::string("\x04\xff\xff\xff\xff", 5), v1::ERROR_CODE_MALFORMED_FRAME, true);
+  // A message before Hello.
+  {
+    v1::ClientMessage ping;
+    ping.mutable_ping()->set_client_time_us(1);
+    fatal(wire::EncodeFrame(ping), v1::ERROR_CODE_NOT_AUTHENTICATED, false);
+  }
+  // An empty message (no body: unknown to this server).
+  fatal(wire::EncodeFrame(v1::ClientMessage{}), v1::ERROR_CODE_UNKNOWN_MESSAGE, true);
+  // A wrong protocol version.
+  {
+    v1::ClientMessage hello;
+    hello.mutable_hello()->set_protocol_version(2);
+    hello.mutable_hello()->set_role(v1::ROLE_TRAINEE);
+    fatal(wire::EncodeFrame(hello), v1::ERROR_CODE_UNSUPPORTED_VERSION, false);
+  }
+  // A wrong instructor token.
+  {
+    v1::ClientMessage hello;
+    hello.mutable_hello()->set_protocol_version(1);
+    hello.mutable_hello()->set_role(v1::ROLE_INSTRUCTOR);
+    hello.mutable_hello()->set_credentials("guess");
+    fatal(wire::EncodeFrame(hello), v1::ERROR_CODE_NOT_AUTHENTICATED, false);
+  }
+  // A truncated frame, then the client hangs up: nothing to answer, nothing breaks.
+  {
+    RawClient c(server_->Port());
+    c.SendBytes(std::string("\x20\x01\x02", 3));
+  }
+  still_served();
+
+  // Non-fatal errors: the connection stays and the client keeps flying.
+  std::uint32_t entity = 0;
+  auto trainee = Trainee("VIPER1", &entity);
+  const auto expect_error = [&](RawClient& c, v1::ClientMessage m, v1::ErrorCode code, const std::string& text) {
+    const v1::ServerMessage reply = c.Request(std::move(m));
+    ASSERT_TRUE(reply.has_error()) << reply.DebugString();
+    EXPECT_EQ(reply.error().code(), code) << reply.error().message();
+    EXPECT_THAT(reply.error().message(), HasSubstr(text));
+    EXPECT_FALSE(reply.error().fatal());
+  };
+  expect_error(*trainee, Input(1, std::numeric_limits<float>::quiet_NaN()), v1::ERROR_CODE_INVALID_INPUT,
+               "stick.roll is not finite");
+  expect_error(*trainee, Input(2, 0.0f, 2.0f), v1::ERROR_CODE_INVALID_INPUT, "stick.pitch is outside its range");
+  expect_error(*trainee, Input(3, 0.0f, 0.0f, -0.5f), v1::ERROR_CODE_INVALID_INPUT, "stick.throttle");
+  expect_error(*trainee, Join(999, "777777", "X"), v1::ERROR_CODE_UNKNOWN_SESSION, "no session 999");
+  expect_error(*trainee, Command(session_, [](v1::InstructorCommand& c) { c.mutable_end(); }),
+               v1::ERROR_CODE_PERMISSION_DENIED, "instructor role");
+  {
+    RawClient other(server_->Port());
+    ASSERT_TRUE(other.Hello(v1::ROLE_TRAINEE).has_welcome());
+    expect_error(other, Join(session_, "123456", "VIPER2"), v1::ERROR_CODE_WRONG_JOIN_CODE, "wrong join code");
+    expect_error(other, Join(session_, "777777", "VIPER1"), v1::ERROR_CODE_DUPLICATE_CALLSIGN, "taken");
+  }
+  // After all that the trainee still flies: its next input is applied and acknowledged.
+  trainee->Send(Input(10, 0.5f));
+  bool acknowledged = false;
+  for (int i = 0; i < 200 && !acknowledged; ++i) {
+    const auto s = trainee->NextSnapshot();
+    ASSERT_TRUE(s.has_value());
+    EXPECT_EQ(s->state(), v1::SESSION_STATE_RUNNING);  // the trainee's End was refused
+    for (const auto& e : s->entities())
+      if (e.entity_id() == entity && e.last_input_sequence() == 10) acknowledged = true;
+  }
+  EXPECT_TRUE(acknowledged);
+  still_served();
+  EXPECT_THAT(server_->Log(), HasSubstr("ERROR_CODE_FRAME_TOO_LARGE"));
+}
+
+TEST_F(ServerTest, PauseFreezesSimTimeAndEndClosesTheSessionInTheDatabase) {
+  auto observer = std::make_unique<RawClient>(server_->Port());
+  ASSERT_TRUE(observer->Hello(v1::ROLE_OBSERVER).has_welcome());
+  ASSERT_TRUE(observer->Request(Join(session_, "777777", "")).has_joined());
+  auto trainee = Trainee("VIPER1");
+  ASSERT_TRUE(instructor_->Request(Command(session_, [](v1::InstructorCommand& c) { c.mutable_pause(); })).has_ack());
+  // Everyone sees the pause: snapshots keep coming (60 Hz) with the tick frozen.
+  std::optional<v1::Snapshot> first;
+  for (int i = 0; i < 50; ++i) {
+    auto s = observer->NextSnapshot();
+    ASSERT_TRUE(s.has_value());
+    if (s->state() != v1::SESSION_STATE_PAUSED) continue;
+    if (!first) first = s;
+    EXPECT_EQ(s->tick(), first->tick());
+  }
+  ASSERT_TRUE(first.has_value());
+  auto paused = trainee->NextSnapshot();
+  ASSERT_TRUE(paused.has_value());
+  EXPECT_EQ(paused->tick(), first->tick());
+  ASSERT_TRUE(instructor_->Request(Command(session_, [](v1::InstructorCommand& c) { c.mutable_resume(); })).has_ack());
+  std::optional<v1::Snapshot> moving;
+  for (int i = 0; i < 100 && !(moving && moving->tick() > first->tick() + 50); ++i) moving = observer->NextSnapshot();
+  ASSERT_TRUE(moving.has_value());
+  EXPECT_EQ(moving->state(), v1::SESSION_STATE_RUNNING);
+  EXPECT_GT(moving->tick(), first->tick() + 50);
+  ASSERT_TRUE(instructor_->Request(Command(session_, [](v1::InstructorCommand& c) { c.mutable_end(); })).has_ack());
+  // The end is announced to the session.
+  const auto ended = observer->NextWhere([](const v1::ServerMessage& m) {
+    for (const auto& e : m.events().events())
+      if (e.type() == v1::EVENT_TYPE_SESSION_ENDED) return true;
+    return false;
+  });
+  ASSERT_TRUE(ended.has_value());
+  observer.reset();
+  trainee.reset();
+  instructor_.reset();
+  const auto code = server_->Stop();
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0);
+  auto store = db::SessionStore::Open(server_->Database(), {.read_only = true});
+  ASSERT_TRUE(store.has_value()) << store.error().message;
+  const auto session = store->GetSession(session_);
+  ASSERT_TRUE(session.has_value());
+  EXPECT_EQ(session->state, db::SessionState::kEnded);
+  EXPECT_FALSE(session->started_utc.empty());
+  EXPECT_FALSE(session->ended_utc.empty());
+  const auto events = store->Events(session_);
+  ASSERT_TRUE(events.has_value());
+  std::vector<std::string> types;
+  for (const auto& e : *events) types.push_back(e.type);
+  EXPECT_THAT(types, ::testing::IsSupersetOf({"session_started", "session_paused", "session_resumed", "session_ended"}));
+}
+
+TEST_F(ServerTest, TwentyBotsForTenSecondsAreServedAndRecorded) {
+  const auto run = testing::RunProcess({SORTIE_BOT_PATH, "--server", server_->Address(), "--db",
+                                        server_->Database().string(), "--session", std::to_string(session_),
+                                        "--join-code", "777777", "--count", "20", "--seconds", "10"},
+                                       directory_, std::chrono::seconds(120));
+  ASSERT_FALSE(run.timed_out);
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  // Every bot got at least 95 % of the snapshots it should have (rate x time joined):
+  // the summary's worst pilot.
+  const std::regex worst(R"(worst pilot ([0-9.]+) % of its expected)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(run.out, m, worst)) << run.out;
+  EXPECT_GE(std::stod(m[1]), 95.0) << run.out;
+  EXPECT_THAT(run.out, HasSubstr("errors: 0"));
+  instructor_.reset();
+  ASSERT_EQ(server_->Stop().value_or(-1), 0) << server_->Log();
+  auto store = db::SessionStore::Open(server_->Database(), {.read_only = true});
+  ASSERT_TRUE(store.has_value()) << store.error().message;
+  const auto participants = store->Participants(session_);
+  ASSERT_TRUE(participants.has_value());
+  int trainees = 0;
+  for (const auto& p : *participants) trainees += p.role == "trainee";
+  EXPECT_EQ(trainees, 20);
+  // About 50 samples per second of sim time per aircraft: count each aircraft's
+  // samples against its recorded span (sim ticks, not the wall clock).
+  std::map<db::EntityId, std::pair<db::Tick, db::Tick>> span;
+  std::map<db::EntityId, int> count;
+  ASSERT_TRUE(store->ForEachSample(session_, [&](const db::SampleRecord& s) {
+    auto [it, fresh] = span.try_emplace(s.entity_id, s.tick, s.tick);
+    it->second.second = s.tick;
+    ++count[s.entity_id];
+    return true;
+  }));
+  EXPECT_EQ(span.size(), 20u);
+  for (const auto& [entity, ticks] : span) {
+    const double expected_samples = (ticks.second - ticks.first) / 20.0 + 1.0;  // one per 20 ms
+    EXPECT_NEAR(count[entity], expected_samples, 1.0) << entity;
+    EXPECT_GT(ticks.second - ticks.first, 5000u) << entity;  // each flew for several seconds
+  }
+}
+
+TEST_F(ServerTest, AKilledServerLeavesAnAbortedSessionRecordedToTheEnd) {
+  auto trainee = Trainee("VIPER1");
+  auto observer = std::make_unique<RawClient>(server_->Port());
+  ASSERT_TRUE(observer->Hello(v1::ROLE_OBSERVER).has_welcome());
+  ASSERT_TRUE(observer->Request(Join(session_, "777777", "")).has_joined());
+  // Fly for a couple of seconds of sim time, then kill -9.
+  std::uint64_t last_seen = 0;
+  for (std::uint32_t i = 1; last_seen < 2000; ++i) {
+    trainee->Send(Input(i, 0.2f));
+    const auto s = observer->NextSnapshot();
+    ASSERT_TRUE(s.has_value());
+    last_seen = s->tick();
+  }
+  ::kill(server_->Pid(), SIGKILL);
+  // What the observer saw last: the server's tick at the kill, within the snapshot
+  // interval and the network's delivery.
+  while (auto s = observer->NextSnapshot()) last_seen = s->tick();
+  trainee.reset();
+  observer.reset();
+  instructor_.reset();
+  const std::filesystem::path database = server_->Database();
+  server_->Stop();  // reaps the killed process
+
+  // Restart on the same file: the session reads as aborted.
+  testing::ServerOptions options;
+  options.binary = SORTIE_SERVER_PATH;
+  options.directory = database.parent_path();
+  auto restarted = testing::ServerProcess::Start(options);
+  ASSERT_TRUE(restarted.has_value()) << restarted.error();
+  EXPECT_THAT(restarted->Log(), HasSubstr("marked aborted"));
+  ASSERT_EQ(restarted->Stop().value_or(-1), 0);
+  auto store = db::SessionStore::Open(database, {.read_only = true});
+  ASSERT_TRUE(store.has_value()) << store.error().message;
+  const auto session = store->GetSession(session_);
+  ASSERT_TRUE(session.has_value());
+  EXPECT_EQ(session->state, db::SessionState::kAborted);
+  // The samples reach to within 100 ms of the kill: the recorder commits at least every
+  // 100 ms, samples come every 20 ms, and the last snapshot seen trails the kill by at
+  // most one snapshot interval (17 ms). 100 + 20 ticks is the bound.
+  const auto last_sample = store->LastSampleTick(session_);
+  ASSERT_TRUE(last_sample.has_value());
+  EXPECT_GE(*last_sample + 120, last_seen) << "last sample " << *last_sample << ", last snapshot " << last_seen;
+}
+
+}  // namespace
+}  // namespace sortie::server

@@ -1,0 +1,25 @@
+# Tests of the wire codecs, the World, sessions and the server's simulation side.
+# Included from tests/CMakeLists.txt.
+
+sortie_add_test(wire_test
+  SOURCES
+    shared/wire/framing_test.cc
+    shared/wire/entity_codec_test.cc
+  LIBS sortie_wire)
+
+sortie_add_test(range_test
+  SOURCES
+    server/range/world_test.cc
+    server/range/session_test.cc
+    server/net/simulation_test.cc
+  LIBS sortie_server_net)
+
+# The real server binary on loopback (and sortie-bot for the twenty-bot run).
+sortie_add_test(server_integration_test
+  SOURCES server/net/server_integration_test.cc
+  LIBS sortie_server_net sortie_db
+  LABELS integration)
+target_compile_definitions(server_integration_test PRIVATE
+  SORTIE_SERVER_PATH="$<TARGET_FILE:sortie-server>"
+  SORTIE_BOT_PATH="$<TARGET_FILE:sortie-bot>")
+add_dependencies(server_integration_test sortie-server sortie-bot)

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Quick start, command 1: install what is missing, build (release), and run the main job.
-# Today the main job trims the F-16 straight and level and flies it through an elevator
-# doublet and an aileron pulse, writing the trajectory to out/trajectory.csv and
-# printing a summary. Later components turn this into a whole local range.
+# Quick start, command 1: install what is missing, build (release), and run a local
+# range: a server on loopback with its database in out/, an instructor session created
+# and started with sortie-ctl, four bot pilots flying it for 30 s, their summary, the
+# session ended, the server stopped (its loop figures printed), and where the data is.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -11,10 +11,36 @@ cd "$root"
 cmake --preset release >/dev/null
 cmake --build --preset release
 
+bin=build/release/bin
 mkdir -p out
-sim=build/release/bin/sortie-sim
+db=out/sortie.db
+log=out/sortie-server.log
+seconds=${SORTIE_LOCAL_SECONDS:-30}
+
+"$bin/sortie-server" --port 0 --db "$db" >"$log" 2>&1 &
+server=$!
+trap 'kill -TERM "$server" 2>/dev/null || true' EXIT
+for _ in $(seq 100); do grep -q "listening on" "$log" && break; sleep 0.1; done
+address=$(sed -n 's/.*listening on \([0-9.:]*\),.*/\1/p' "$log" | head -1)
+[[ -n "$address" ]] || { cat "$log"; echo "run-local: the server did not start" >&2; exit 1; }
 echo
-"$sim" trim --aircraft f16 --airspeed 502ft/s --altitude 1000ft --xcg 0.35
+grep -h "instructor token" "$log" || true
+echo "server: $address (pid $server), log $log"
+
+ctl=("$bin/sortie-ctl" --server "$address" --db "$db")
+created=$("${ctl[@]}" session create --name "local range")
+echo "$created"
+session=$(echo "$created" | sed -n 's/^session \([0-9]*\).*/\1/p' | head -1)
+"${ctl[@]}" session start "$session"
 echo
-"$sim" fly --aircraft f16 --trim-airspeed 502ft/s --trim-altitude 1000ft --xcg 0.35 \
-  --inputs deploy/examples/elevator-doublet.csv --seconds 10 --every 10 --out out/trajectory.csv
+"$bin/sortie-bot" --server "$address" --db "$db" --session "$session" --count 4 --seconds "$seconds"
+echo
+"${ctl[@]}" session status "$session" || true
+"${ctl[@]}" session end "$session"
+
+trap - EXIT
+kill -TERM "$server"
+wait "$server"
+echo
+grep -E "tick stats|recorder:" "$log"
+echo "database: $db (session $session); the server's log: $log"

@@ -1,5 +1,7 @@
 #include "client/link/link.h"
 
+#include <google/protobuf/arena.h>
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -105,6 +107,15 @@ std::uint64_t ClientTimeUs() {
           .count());
 }
 
+google::protobuf::ArenaOptions ArenaOptionsFor(std::vector<char>& block) {
+  google::protobuf::ArenaOptions options;
+  options.initial_block = block.data();
+  options.initial_block_size = block.size();
+  options.start_block_size = 64 * 1024;
+  options.max_block_size = 1024 * 1024;
+  return options;
+}
+
 const v1::EntityState* FindEntity(const v1::Snapshot& snapshot, std::uint32_t entity_id) {
   for (const v1::EntityState& e : snapshot.entities())
     if (e.entity_id() == entity_id) return &e;
@@ -141,7 +152,11 @@ struct Link::Core : std::enable_shared_from_this<Link::Core> {
   asio::steady_timer keepalive_timer;
   wire::FrameReader reader;
   std::array<char, 16 * 1024> read_buffer{};
-  v1::ServerMessage incoming;  // reused for parsing
+  // Messages are parsed into an arena over a block this link owns, reset after each
+  // dispatch: a snapshot of 200 aircraft is some 1400 small allocations otherwise, which
+  // cost a bot process more than everything else it does.
+  std::vector<char> arena_block = std::vector<char>(128 * 1024);
+  google::protobuf::Arena arena{ArenaOptionsFor(arena_block)};
 
   State state = State::kIdle;
   bool destroyed = false;  // the Link is gone: call nothing of the user's any more
@@ -379,7 +394,8 @@ void Link::Core::ReadMore() {
           }
           if (!*frame) break;
           const std::string_view payload = **frame;
-          if (!self->incoming.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+          auto* incoming = google::protobuf::Arena::CreateMessage<v1::ServerMessage>(&self->arena);
+          if (!incoming->ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
             return self->Fail(MakeLinkError(LinkErrorKind::kMalformed,
                                             self->peer + ": a frame of " +
                                                 std::to_string(payload.size()) +
@@ -387,7 +403,9 @@ void Link::Core::ReadMore() {
                                             true));
           }
           ++self->stats.frames_received;
-          self->Dispatch(self->incoming);
+          self->Dispatch(*incoming);
+          // Handlers ran synchronously and copied what they keep.
+          self->arena.Reset();
         }
         if (self->state == State::kOpen) self->ReadMore();
       });
@@ -423,9 +441,9 @@ void Link::Core::Dispatch(v1::ServerMessage& m) {
         p.done(std::unexpected(e));
         return Fail(e);
       }
-      // Hand over the message; `incoming` is refilled by the next parse anyway.
+      // Hand over a heap copy: the parsed message lives in the arena, reset after this.
       v1::ServerMessage reply;
-      reply.Swap(&m);
+      reply.Swap(&m);  // across arenas, Swap copies
       p.done(std::move(reply));
       return;
     }

@@ -1,6 +1,10 @@
 #include "server/net/range_server.h"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include <spdlog/spdlog.h>
@@ -349,6 +353,17 @@ void RangeServer::Apply(Outbound out) {
 }
 
 void RangeServer::SimulationLoop() {
+  if (options_.realtime_priority) {
+    // A modest real-time priority: above every ordinary thread (the network thread and
+    // other processes), far below the kernel's own. The loop sleeps every tick, so it
+    // cannot starve the machine.
+    sched_param param{};
+    param.sched_priority = 20;
+    if (const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); rc != 0)
+      spdlog::info("simulation thread at normal priority (real-time priority refused: {})", std::strerror(rc));
+    else
+      spdlog::info("simulation thread at real-time priority (SCHED_FIFO {})", param.sched_priority);
+  }
   constexpr auto kTick = std::chrono::milliseconds(1);
   auto next = Clock::now();
   std::uint64_t loop_tick = 0;

@@ -35,6 +35,9 @@ struct RangeServerOptions {
   std::chrono::milliseconds heartbeat_timeout{10'000};
   std::chrono::milliseconds reconnect_grace{30'000};
   int max_catchup_ticks = 5;  // a late loop runs up to this many ticks back to back, then skips
+  // Run the simulation thread at real-time priority (SCHED_FIFO) when the system allows
+  // it, so a busy machine wakes it on time; without the privilege it runs as usual.
+  bool realtime_priority = true;
   geodesy::Geodetic default_origin{22.99, 120.21, 10.0};
   std::string server_version = "sortie 0.1.0";
 };

@@ -54,6 +54,8 @@ std::expected<ServerConfig, Error> ParseServerConfig(int argc, const char* const
   auto* hb_opt = app.add_option("--heartbeat-timeout-ms", heartbeat_ms, "close a client silent this long (default 10000)");
   auto* grace_opt = app.add_option("--reconnect-grace-ms", grace_ms,
                                    "keep a dropped trainee's aircraft this long (default 30000)");
+  bool no_realtime = false;
+  app.add_flag("--no-realtime", no_realtime, "keep the simulation thread at normal priority (default: SCHED_FIFO if allowed)");
   auto* log_opt = app.add_option("--log-level", log_level, "trace, debug, info, warn, error (default info)")
                       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   try {
@@ -113,6 +115,7 @@ std::expected<ServerConfig, Error> ParseServerConfig(int argc, const char* const
   if (hb_opt->count()) s.heartbeat_timeout = std::chrono::milliseconds(heartbeat_ms);
   if (grace_opt->count()) s.reconnect_grace = std::chrono::milliseconds(grace_ms);
   if (log_opt->count()) config.log_level = log_level;
+  if (no_realtime) s.realtime_priority = false;
 
   if (s.limits.max_frame_bytes < 256 || s.limits.max_frame_bytes > 16 * 1024 * 1024)
     return std::unexpected(Error{"--max-frame-bytes: must be within 256..16777216"});

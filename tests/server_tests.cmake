@@ -12,6 +12,7 @@ sortie_add_test(range_test
     server/range/world_test.cc
     server/range/session_test.cc
     server/net/simulation_test.cc
+    server/net/server_config_test.cc
   LIBS sortie_server_net)
 
 # The real server binary on loopback (and sortie-bot for the twenty-bot run).

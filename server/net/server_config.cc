@@ -51,6 +51,9 @@ std::expected<ServerConfig, Error> ParseServerConfig(int argc, const char* const
                                    "instructor token (default: read from, or generated into, <db>.token, mode 0600)");
   auto* frame_opt = app.add_option("--max-frame-bytes", max_frame, "largest frame accepted (default 65536)");
   auto* conn_opt = app.add_option("--max-connections", max_connections, "most connections at once (default 512)");
+  std::size_t max_queued = 0;
+  auto* queued_opt = app.add_option("--max-queued-bytes", max_queued,
+                                    "disconnect a client with more than this queued unsent (default 4194304)");
   auto* hb_opt = app.add_option("--heartbeat-timeout-ms", heartbeat_ms, "close a client silent this long (default 10000)");
   auto* grace_opt = app.add_option("--reconnect-grace-ms", grace_ms,
                                    "keep a dropped trainee's aircraft this long (default 30000)");
@@ -112,6 +115,7 @@ std::expected<ServerConfig, Error> ParseServerConfig(int argc, const char* const
   if (token_opt->count()) s.instructor_token = token;
   if (frame_opt->count()) s.limits.max_frame_bytes = max_frame;
   if (conn_opt->count()) s.max_connections = max_connections;
+  if (queued_opt->count()) s.limits.max_queued_bytes = max_queued;
   if (hb_opt->count()) s.heartbeat_timeout = std::chrono::milliseconds(heartbeat_ms);
   if (grace_opt->count()) s.reconnect_grace = std::chrono::milliseconds(grace_ms);
   if (log_opt->count()) config.log_level = log_level;
@@ -120,6 +124,7 @@ std::expected<ServerConfig, Error> ParseServerConfig(int argc, const char* const
   if (s.limits.max_frame_bytes < 256 || s.limits.max_frame_bytes > 16 * 1024 * 1024)
     return std::unexpected(Error{"--max-frame-bytes: must be within 256..16777216"});
   if (s.max_connections == 0) return std::unexpected(Error{"--max-connections: must be at least 1"});
+  if (s.limits.max_queued_bytes < 4096) return std::unexpected(Error{"--max-queued-bytes: must be at least 4096"});
   if (s.heartbeat_timeout < std::chrono::milliseconds(100))
     return std::unexpected(Error{"--heartbeat-timeout-ms: must be at least 100"});
   if (!geodesy::RangeOrigin::Make(s.default_origin)) return std::unexpected(Error{"origin: invalid range origin"});

@@ -5,6 +5,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <fstream>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -106,7 +107,6 @@ class RawClient {
     std::array<char, 8192> buffer;
     // A bounded read: poll the socket until data or the deadline.
     socket_.non_blocking(true);
-    boost::system::error_code ec;
     const std::size_t n = socket_.read_some(asio::buffer(buffer), ec);
     if (ec == asio::error::would_block) {
       if (std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(1ms);
@@ -442,6 +442,83 @@ TEST_F(ServerTest, AKilledServerLeavesAnAbortedSessionRecordedToTheEnd) {
   const auto last_sample = store->LastSampleTick(session_);
   ASSERT_TRUE(last_sample.has_value());
   EXPECT_GE(*last_sample + 120, last_seen) << "last sample " << *last_sample << ", last snapshot " << last_seen;
+}
+
+TEST_F(ServerTest, AClientThatDoesNotReadIsCutOffAndNobodyElseWaits) {
+  // A second server with a tiny per-client queue, so the overflow comes quickly.
+  testing::ServerOptions options;
+  options.binary = SORTIE_SERVER_PATH;
+  options.directory = testing::UniqueTestDirectory(::testing::TempDir(), "server-overflow");
+  options.extra_args = {"--max-queued-bytes", "4096", "--heartbeat-timeout-ms", "60000"};
+  auto server = testing::ServerProcess::Start(options);
+  ASSERT_TRUE(server.has_value()) << server.error();
+  RawClient instructor(server->Port());
+  ASSERT_TRUE(instructor.Hello(v1::ROLE_INSTRUCTOR, server->Token()).has_welcome());
+  const auto created = instructor.Request(CreateSessionMessage("1"));
+  const std::uint32_t sid = created.session_info().session_id();
+  ASSERT_TRUE(instructor.Request(Command(sid, [](v1::InstructorCommand& c) { c.mutable_start(); })).has_ack());
+  RawClient watcher(server->Port());
+  ASSERT_TRUE(watcher.Hello(v1::ROLE_OBSERVER).has_welcome());
+  ASSERT_TRUE(watcher.Request(Join(sid, "1", "")).has_joined());
+
+  // The stalled client asks for a great many replies and never reads one: once the
+  // kernel's buffers are full, its queue at the server passes 4 KiB.
+  RawClient stalled(server->Port());
+  ASSERT_TRUE(stalled.Hello(v1::ROLE_OBSERVER).has_welcome());
+  std::string pings;
+  v1::ClientMessage ping;
+  ping.mutable_ping()->set_client_time_us(1);
+  for (int i = 0; i < 20000; ++i) pings += wire::EncodeFrame(ping);
+  bool cut_off = false;
+  for (int round = 0; round < 100 && !cut_off; ++round) {
+    try {
+      stalled.SendBytes(pings);
+    } catch (const boost::system::system_error&) {
+      cut_off = true;  // the server closed it: writing fails
+    }
+    // Meanwhile the watcher is served as ever.
+    ASSERT_TRUE(watcher.NextSnapshot().has_value());
+    cut_off = cut_off || server->Log().find("ERROR_CODE_QUEUE_OVERFLOW") != std::string::npos;
+  }
+  EXPECT_TRUE(cut_off);
+  EXPECT_TRUE(stalled.ClosedByServer(std::chrono::seconds(10)));
+  EXPECT_THAT(server->Log(), HasSubstr("ERROR_CODE_QUEUE_OVERFLOW"));
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(watcher.NextSnapshot().has_value());
+  ASSERT_EQ(server->Stop().value_or(-1), 0);
+}
+
+TEST(ServerStart, ABadDatabaseIsAClearErrorAtStart) {
+  const auto dir = testing::UniqueTestDirectory(::testing::TempDir(), "server-bad-db");
+  {
+    std::ofstream garbage(dir / "sortie.db", std::ios::binary);
+    for (int i = 0; i < 4096; ++i) garbage.put(static_cast<char>(i * 37 + 11));
+  }
+  const auto run = testing::RunProcess({SORTIE_SERVER_PATH, "--port", "0", "--db", (dir / "sortie.db").string()}, dir,
+                                       std::chrono::seconds(30));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.out + run.err, HasSubstr("cannot open the session store"));
+  EXPECT_THAT(run.out + run.err, HasSubstr("sortie.db"));
+}
+
+TEST(ServerStart, TheGeneratedTokenIsPrivateToItsOwner) {
+  const auto dir = testing::UniqueTestDirectory(::testing::TempDir(), "server-token");
+  testing::ServerOptions options;
+  options.binary = SORTIE_SERVER_PATH;
+  options.directory = dir;
+  auto server = testing::ServerProcess::Start(options);
+  ASSERT_TRUE(server.has_value()) << server.error();
+  const auto token_file = dir / "sortie.db.token";
+  ASSERT_TRUE(std::filesystem::exists(token_file));
+  const auto perms = std::filesystem::status(token_file).permissions();
+  EXPECT_EQ(perms & std::filesystem::perms::all, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  EXPECT_THAT(server->Log(), HasSubstr("instructor token: " + server->Token()));
+  ASSERT_EQ(server->Stop().value_or(-1), 0);
+  // The second start reads the same token and does not print it again.
+  auto again = testing::ServerProcess::Start(options);
+  ASSERT_TRUE(again.has_value()) << again.error();
+  EXPECT_EQ(again->Token(), server->Token());
+  EXPECT_THAT(again->Log(), ::testing::Not(HasSubstr("instructor token:")));
+  ASSERT_EQ(again->Stop().value_or(-1), 0);
 }
 
 }  // namespace

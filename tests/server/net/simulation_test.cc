@@ -3,6 +3,8 @@
 // failures.
 #include "server/net/simulation.h"
 
+#include <set>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -246,6 +248,33 @@ TEST_F(SimulationTest, LeavingRemovesTheAircraftAndEndingEndsEverything) {
   TickAndCollect(kInstructor);
   EXPECT_EQ(sim_->FindSessionForTest(sid)->State(), range::SessionState::kEnded);
   EXPECT_EQ(log_.states.back().second, db::SessionState::kEnded);
+}
+
+TEST_F(SimulationTest, SessionsRunSideBySideWithoutTouchingEachOther) {
+  const auto first = CreateSession();
+  const auto second = CreateSession();
+  ASSERT_NE(first, second);
+  Request(kTrainee, JoinSessionRequest{first, "424242", "VIPER1", ""});
+  Request(kSecond, JoinSessionRequest{second, "424242", "VIPER1", ""});  // same callsign, other session
+  v1::InstructorCommand start;
+  start.mutable_start();
+  Command(kInstructor, first, start);
+  for (int i = 0; i < 500; ++i) TickAndCollect(kTrainee);
+  // Only the started session's time moved; each has its own aircraft 1.
+  EXPECT_GE(sim_->FindSessionForTest(first)->GetWorld().CurrentTick(), 499u);
+  EXPECT_EQ(sim_->FindSessionForTest(second)->GetWorld().CurrentTick(), 0u);
+  EXPECT_NE(sim_->FindSessionForTest(first)->GetWorld().Find(1), nullptr);
+  EXPECT_NE(sim_->FindSessionForTest(second)->GetWorld().Find(1), nullptr);
+  // Snapshots go to each session's own members.
+  std::set<range::SessionId> published;
+  for (const auto& b : last_.broadcasts)
+    if (b.snapshot) published.insert(b.session);
+  for (int i = 0; i < 20 && published.size() < 2; ++i) {
+    TickAndCollect(kTrainee);
+    for (const auto& b : last_.broadcasts)
+      if (b.snapshot) published.insert(b.session);
+  }
+  EXPECT_EQ(published, (std::set<range::SessionId>{first, second}));
 }
 
 }  // namespace

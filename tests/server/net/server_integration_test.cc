@@ -107,6 +107,7 @@ class RawClient {
     std::array<char, 8192> buffer;
     // A bounded read: poll the socket until data or the deadline.
     socket_.non_blocking(true);
+    boost::system::error_code ec;
     const std::size_t n = socket_.read_some(asio::buffer(buffer), ec);
     if (ec == asio::error::would_block) {
       if (std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(1ms);

@@ -4,6 +4,8 @@
 // 0 every pilot flew without an error, 1 a protocol error (an ErrorReply, a lost
 // connection, malformed data, no session to fly in), 2 bad usage.
 #include <CLI/CLI.hpp>
+
+#include "shared/common/command_line.h"
 #include <cctype>
 #include <cstdio>
 #include <iostream>
@@ -47,15 +49,7 @@ int Run(int argc, char** argv) {
   app.add_option("--db", database,
                  "the server's database; its token is read from <db>.token (default ./sortie.db)");
   app.add_option("--callsign-prefix", prefix, "pilot k flies as PREFIX-k (default BOT)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // --help (on the program or a command) is a "successful" parse error: CLI11 prints
-    // the right help text.
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "sortie-bot: " << e.what() << "\n";
-    return 2;
-  }
+  if (auto exit_code = sortie::ParseCommandLine(app, argc, argv, "sortie-bot")) return *exit_code;
 
   auto endpoint = link::ParseEndpoint(server);
   if (!endpoint) {

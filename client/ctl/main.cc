@@ -3,6 +3,8 @@
 // Exit codes: 0 done, 1 the server refused (the error code and message are printed) or
 // could not be reached, or the instructor token could not be read, 2 bad usage.
 #include <CLI/CLI.hpp>
+
+#include "shared/common/command_line.h"
 #include <charconv>
 #include <iostream>
 #include <string>
@@ -108,15 +110,7 @@ int Run(int argc, char** argv) {
   reposition->add_option("--heading", heading, "degrees clockwise from north")->required();
   reposition->add_option("--airspeed", airspeed, "metres per second")->required();
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // --help (on the program or a command) is a "successful" parse error: CLI11 prints
-    // the right help text.
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "sortie-ctl: " << e.what() << "\n";
-    return 2;
-  }
+  if (auto exit_code = sortie::ParseCommandLine(app, argc, argv, "sortie-ctl")) return *exit_code;
 
   auto endpoint = link::ParseEndpoint(server);
   if (!endpoint) {

@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "shared/common/command_line.h"
+
 #include "shared/tables/csv_table.h"
 #include "shared/tools/sim/commands.h"
 #include "shared/tools/sim/quantity.h"
@@ -146,16 +148,7 @@ int main(int argc, char** argv) {
   maneuver_app->add_flag("!--no-plots", maneuver.plots, "write the CSV only, no figures");
   commands_option->excludes(maneuver_app->get_option("name"));
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "sortie-sim: " << e.what() << "\n";
-    return sortie::tools::kExitUsage;
-  }
+  if (auto exit_code = sortie::ParseCommandLine(app, argc, argv, "sortie-sim")) return *exit_code;
 
   sortie::tools::CommandResult result;
   if (trim_app->parsed()) {

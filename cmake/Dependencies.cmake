@@ -17,6 +17,7 @@ find_package(Protobuf REQUIRED)                      # libprotobuf-dev, protobuf
 find_package(SQLiteCpp REQUIRED)                     # libsqlitecpp-dev (brings SQLite3)
 find_package(tomlplusplus REQUIRED)                  # libtomlplusplus-dev
 find_package(tinyobjloader REQUIRED)                 # libtinyobjloader-dev (target tinyobjloader_double)
+find_package(GDAL REQUIRED)                          # libgdal-dev (DEM loading, sortie_dem only; gdal-bin for the test DEM)
 # libzip-dev (the .zip.acmi export); by pkg-config: its CMake file names tools of
 # another package (zipcmp, zipmerge), which Debian ships apart.
 pkg_check_modules(libzip REQUIRED IMPORTED_TARGET libzip)

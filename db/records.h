@@ -3,6 +3,7 @@
 // Values; any thread may copy them.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -13,6 +14,9 @@ namespace sortie::db {
 using SessionId = std::uint32_t;
 using EntityId = std::uint32_t;
 using Tick = std::uint64_t;  // 1 tick = 1 ms of the session's sim time
+
+// A vehicle's effectors per sample: at most this many (the vehicle seam's limit).
+inline constexpr std::size_t kMaxEffectors = 8;
 
 // As in the protocol (proto/sortie/v1/sortie.proto, SessionState); stored as text.
 enum class SessionState { kCreated, kRunning, kPaused, kEnded, kAborted };
@@ -42,7 +46,7 @@ struct ParticipantRecord {
   std::string role;             // "instructor", "trainee", "observer"
   std::string callsign;         // trainees
   EntityId entity_id = 0;       // trainees' aircraft, else 0
-  std::string aircraft_type;    // "f16", ...
+  std::string aircraft_type;    // the vehicle type's name ("f16", ...), empty for non-pilots
   std::string joined_utc;
   Tick joined_tick = 0;
 };
@@ -51,10 +55,16 @@ struct EntityRecord {
   SessionId session_id = 0;
   EntityId entity_id = 0;
   std::string kind;             // "aircraft" or "target"
-  std::string type;             // the aircraft type ("f16", ...) or the target's mesh name ("truck", ...)
+  std::string type;             // the vehicle type's name ("f16", ...) or the target's mesh name ("truck", ...)
   std::string callsign;
   Tick created_tick = 0;
   Tick removed_tick = 0;        // 0 while in the world
+  // How the debrief shows it, as the server knew when it was added.
+  std::string display_name = {};  // "F-16C", "Truck"
+  std::string acmi_type = {};     // Tacview tags, "Air+FixedWing"
+  // Aircraft: what its samples' effectors are, in order, each name with its unit
+  // ("elevator_rad", "afterburner_ratio").
+  std::vector<std::string> effectors = {};
 };
 
 // A point or vector in metres or metres per second; the frame is in the field's name.
@@ -97,8 +107,9 @@ struct ScoreRecord {
   std::vector<KillRecord> kills = {};     // in tick order
 };
 
-// One aircraft at one tick. SI; range coordinates are north/east of the origin and down
-// from mean sea level; geodetic from the range's flat-earth mapping.
+// One entity at one tick. SI; range coordinates are north/east of the origin and down
+// from mean sea level; geodetic from the range's flat-earth mapping. Effectors beyond an
+// entity's own (and every effector of a target) are NaN.
 struct SampleRecord {
   SessionId session_id = 0;
   EntityId entity_id = 0;
@@ -110,9 +121,9 @@ struct SampleRecord {
   double v_north_mps = 0, v_east_mps = 0, v_down_mps = 0;
   double airspeed_mps = 0, alpha_rad = 0, beta_rad = 0, mach = 0;
   double p_radps = 0, q_radps = 0, r_radps = 0;
-  double elevator_rad = 0, aileron_rad = 0, rudder_rad = 0;
-  double throttle = 0, power_percent = 0;
+  double throttle = 0;
   double nz_g = 0;
+  std::array<double, kMaxEffectors> effectors = {};  // as the entity's record lists them
   std::uint32_t health = 0;
   std::uint32_t flags = 0;                         // the protocol's EntityFlag bits
 };

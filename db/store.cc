@@ -163,6 +163,40 @@ SELECT s.session_id, s.entity_id, s.callsign, s.rounds_fired, s.hits, s.targets_
        END AS seconds_to_first_kill
 FROM scores AS s;
 )sql"},
+    {3, R"sql(
+-- Vehicle types. A sample carries its type's own effectors (effector0..7, named by the
+-- entity's row) in place of the F-16's surfaces and engine power, which become the
+-- F-16's first four; its fifth, how far into the afterburner it is, is derived from the
+-- power as the debrief did before. Entities carry how the debrief shows them.
+ALTER TABLE samples RENAME COLUMN elevator_rad TO effector0;
+ALTER TABLE samples RENAME COLUMN aileron_rad TO effector1;
+ALTER TABLE samples RENAME COLUMN rudder_rad TO effector2;
+ALTER TABLE samples RENAME COLUMN power_percent TO effector3;
+ALTER TABLE samples ADD COLUMN effector4 REAL;
+ALTER TABLE samples ADD COLUMN effector5 REAL;
+ALTER TABLE samples ADD COLUMN effector6 REAL;
+ALTER TABLE samples ADD COLUMN effector7 REAL;
+UPDATE samples SET effector4 = max(0.0, min(1.0, (effector3 - 50.0) / 50.0))
+  WHERE effector3 IS NOT NULL AND (session_id, entity_id) IN
+        (SELECT session_id, entity_id FROM entities WHERE kind = 'aircraft' AND type = 'f16');
+
+ALTER TABLE entities ADD COLUMN display_name TEXT NOT NULL DEFAULT '';
+ALTER TABLE entities ADD COLUMN acmi_type    TEXT NOT NULL DEFAULT '';
+ALTER TABLE entities ADD COLUMN effectors    TEXT NOT NULL DEFAULT '';  -- comma-separated names
+-- What every row written before version 3 was: F-16s, and the built-in target meshes.
+UPDATE entities SET display_name = 'F-16C', acmi_type = 'Air+FixedWing',
+       effectors = 'elevator_rad,aileron_rad,rudder_rad,power_percent,afterburner_ratio'
+  WHERE kind = 'aircraft' AND type = 'f16';
+UPDATE entities SET
+  display_name = CASE type WHEN 'truck' THEN 'Truck' WHEN 'tank' THEN 'Tank'
+                           WHEN 'container' THEN 'Shipping container' WHEN 'banner' THEN 'Towed banner'
+                           WHEN 'drone' THEN 'Target drone' WHEN 'f16' THEN 'F-16C' ELSE 'Target' END,
+  acmi_type = CASE type WHEN 'truck' THEN 'Ground+Vehicle' WHEN 'tank' THEN 'Ground+Heavy+Armor+Vehicle+Tank'
+                        WHEN 'container' THEN 'Ground+Static+Container' WHEN 'banner' THEN 'Air+Minor+Decoy'
+                        WHEN 'drone' THEN 'Air+Light+FixedWing' WHEN 'f16' THEN 'Air+FixedWing'
+                        ELSE 'Ground+Static+Building' END
+  WHERE kind = 'target';
+)sql"},
 };
 
 constexpr int kSchemaVersion = kMigrations[std::size(kMigrations) - 1].version;
@@ -198,27 +232,42 @@ constexpr RealColumn kSampleReals[] = {
     {"p_radps", &SampleRecord::p_radps},
     {"q_radps", &SampleRecord::q_radps},
     {"r_radps", &SampleRecord::r_radps},
-    {"elevator_rad", &SampleRecord::elevator_rad},
-    {"aileron_rad", &SampleRecord::aileron_rad},
-    {"rudder_rad", &SampleRecord::rudder_rad},
     {"throttle", &SampleRecord::throttle},
-    {"power_percent", &SampleRecord::power_percent},
     {"nz_g", &SampleRecord::nz_g},
 };
 
 // A field added to SampleRecord needs a column (a new migration) and an entry above.
 static_assert(sizeof(SampleRecord) == 2 * sizeof(std::uint32_t) + sizeof(Tick) +
-                                          std::size(kSampleReals) * sizeof(double) +
+                                          (std::size(kSampleReals) + kMaxEffectors) * sizeof(double) +
                                           2 * sizeof(std::uint32_t),
               "SampleRecord changed: update kSampleReals and add a migration");
 
 std::string SampleColumnList() {
   std::string columns = "session_id, entity_id, tick";
   for (const RealColumn& column : kSampleReals) columns += std::string(", ") + column.name;
+  for (std::size_t i = 0; i < kMaxEffectors; ++i) columns += ", effector" + std::to_string(i);
   return columns + ", health, flags";
 }
 
-constexpr int kSampleColumnCount = 3 + static_cast<int>(std::size(kSampleReals)) + 2;
+constexpr int kSampleColumnCount = 3 + static_cast<int>(std::size(kSampleReals) + kMaxEffectors) + 2;
+
+// An entity's effector names as stored: comma-separated (names never hold commas).
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ",") + n;
+  return out;
+}
+std::vector<std::string> SplitNames(const std::string& text) {
+  std::vector<std::string> names;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t comma = text.find(',', start);
+    const std::size_t end = comma == std::string::npos ? text.size() : comma;
+    names.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return names;
+}
 
 std::string InsertSampleSql() {
   std::string sql = "INSERT INTO samples (" + SampleColumnList() + ") VALUES (?";
@@ -450,6 +499,7 @@ struct SessionStore::Impl {
       sample.*column.field =
           value.isNull() ? std::numeric_limits<double>::quiet_NaN() : value.getDouble();
     }
+    for (double& effector : sample.effectors) effector = RealOrNanFrom(row.getColumn(index++));
     sample.health = U32From(row.getColumn(index++));
     sample.flags = U32From(row.getColumn(index));
   }
@@ -741,8 +791,8 @@ std::expected<void, Error> SessionStore::AddEntity(const EntityRecord& record) {
   return impl.Write(doing, [&]() -> std::expected<void, Error> {
     StatementUse insert(impl.Cached(impl.insert_entity, R"sql(
       INSERT INTO entities (session_id, entity_id, kind, type, callsign, created_tick,
-                            removed_tick)
-      VALUES (?, ?, ?, ?, ?, ?, ?))sql"));
+                            removed_tick, display_name, acmi_type, effectors)
+      VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?))sql"));
     insert->bind(1, record.session_id);
     insert->bind(2, record.entity_id);
     insert->bind(3, record.kind);
@@ -750,6 +800,9 @@ std::expected<void, Error> SessionStore::AddEntity(const EntityRecord& record) {
     insert->bind(5, record.callsign);
     insert->bind(6, ToSql(record.created_tick));
     insert->bind(7, ToSql(record.removed_tick));
+    insert->bind(8, record.display_name);
+    insert->bind(9, record.acmi_type);
+    insert->bind(10, JoinNames(record.effectors));
     insert->exec();
     return {};
   });
@@ -812,6 +865,7 @@ std::expected<void, Error> SessionStore::AppendSamples(std::span<const SampleRec
       insert->bind(3, ToSql(sample.tick));
       int index = 4;
       for (const RealColumn& column : kSampleReals) insert->bind(index++, sample.*column.field);
+      for (const double effector : sample.effectors) insert->bind(index++, effector);
       insert->bind(index++, sample.health);
       insert->bind(index, sample.flags);
       insert->exec();
@@ -940,7 +994,8 @@ std::expected<std::vector<EntityRecord>, Error> SessionStore::Entities(SessionId
   const std::string doing = "reading entities of session " + std::to_string(id);
   return impl.Read(doing, [&]() -> std::expected<std::vector<EntityRecord>, Error> {
     StatementUse query(impl.Cached(impl.entities, R"sql(
-      SELECT session_id, entity_id, kind, type, callsign, created_tick, removed_tick
+      SELECT session_id, entity_id, kind, type, callsign, created_tick, removed_tick,
+             display_name, acmi_type, effectors
       FROM entities WHERE session_id = ? ORDER BY entity_id)sql"));
     query->bind(1, id);
     std::vector<EntityRecord> entities;
@@ -953,6 +1008,9 @@ std::expected<std::vector<EntityRecord>, Error> SessionStore::Entities(SessionId
       e.callsign = query->getColumn(4).getString();
       e.created_tick = TickFrom(query->getColumn(5));
       e.removed_tick = TickFrom(query->getColumn(6));
+      e.display_name = query->getColumn(7).getString();
+      e.acmi_type = query->getColumn(8).getString();
+      e.effectors = SplitNames(query->getColumn(9).getString());
     }
     return entities;
   });

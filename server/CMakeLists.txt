@@ -3,4 +3,4 @@ add_subdirectory(range)
 add_subdirectory(net)
 
 add_executable(sortie-server main.cc)
-target_link_libraries(sortie-server PRIVATE sortie_server_net)
+target_link_libraries(sortie-server PRIVATE sortie_server_net sortie_dem)

@@ -19,7 +19,8 @@
 #include "server/net/range_server.h"
 #include "server/net/recorder_log.h"
 #include "server/net/server_config.h"
-#include "shared/aircraft/f16/f16_model.h"
+#include "shared/environment/dem/dem_loader.h"
+#include "shared/environment/terrain.h"
 
 namespace {
 
@@ -91,6 +92,24 @@ int main(int argc, char** argv) {
     return 2;
   }
   spdlog::info("{} target meshes loaded", (*assets)->MeshNames().size());
+  // The range's ground at its origin (a DEM resampled about it, or flat) with its
+  // runways: a file that does not load is a configuration error naming it.
+  const auto range_origin = geodesy::RangeOrigin::Make(options.default_origin);
+  if (!range_origin) {
+    spdlog::error("range origin: {}", range_origin.error().message);
+    return 2;
+  }
+  auto terrain = environment::LoadRangeTerrain(config->range.terrain, *range_origin);
+  if (!terrain) {
+    spdlog::error("range terrain: {}", terrain.error().message);
+    return 2;
+  }
+  spdlog::info("range terrain '{}': {}, {} runway(s), heights {:.0f}..{:.0f} m", terrain->Name(),
+               terrain->IsFlat() ? std::string("flat")
+                                 : std::to_string(terrain->Grid().rows) + " x " + std::to_string(terrain->Grid().cols) +
+                                       " samples every " + std::to_string(terrain->Grid().spacing_m) + " m",
+               terrain->Runways().size(), terrain->MinHeight(), terrain->MaxHeight());
+  options.default_weather = config->range.weather;
 
   boost::asio::io_context io;
   server::RangeServer* server_for_errors = nullptr;
@@ -115,7 +134,7 @@ int main(int argc, char** argv) {
   }
   server::SessionLog& log = tee ? static_cast<server::SessionLog&>(*tee) : recorder_log;
   {
-    server::RangeServer server(io, options, **assets, log, first_session_id);
+    server::RangeServer server(io, options, **assets, *terrain, log, first_session_id);
     if (auto listening = server.Listen(); !listening) {
       spdlog::error("{}", listening.error().message);
       return 1;

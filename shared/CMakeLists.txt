@@ -34,7 +34,8 @@ sortie_embed_files(sortie_target_meshes
     ${CMAKE_CURRENT_SOURCE_DIR}/geometry/meshes/container.obj
     ${CMAKE_CURRENT_SOURCE_DIR}/geometry/meshes/banner.obj
     ${CMAKE_CURRENT_SOURCE_DIR}/geometry/meshes/drone.obj
-    ${CMAKE_CURRENT_SOURCE_DIR}/geometry/meshes/f16.obj)
+    ${CMAKE_CURRENT_SOURCE_DIR}/geometry/meshes/f16.obj
+    ${CMAKE_CURRENT_SOURCE_DIR}/geometry/meshes/c172.obj)
 target_link_libraries(sortie_target_meshes PRIVATE Eigen3::Eigen)
 
 add_library(sortie_core STATIC
@@ -61,14 +62,63 @@ add_library(sortie_core STATIC
   control/stick_shaping.cc
   control/rate_loop.cc
   control/actuator.cc
+  control/pilot_controls.cc
   geometry/mesh.cc
   geometry/segment_triangle.cc
   geometry/bvh.cc
-  geometry/target_meshes.cc)
+  geometry/target_meshes.cc
+  environment/terrain.cc
+  environment/runway_spec.cc
+  environment/wind.cc
+  vehicle/vehicle.cc
+  vehicle/f16/f16_vehicle.cc
+  vehicle/c172/c172_vehicle.cc)
 target_include_directories(sortie_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sortie_core PUBLIC Eigen3::Eigen PkgConfig::GeographicLib
                                   PRIVATE sortie_f16_data sortie_target_meshes
                                           tinyobjloader::tinyobjloader_double)
 
+# The Cessna 172 (shared/aircraft/c172/README.md): its data files compiled in, and its
+# sources, in one block of their own.
+set(sortie_c172_data_dir ${CMAKE_CURRENT_SOURCE_DIR}/aircraft/c172/data)
+sortie_embed_files(sortie_c172_data
+  NAMESPACE sortie::aircraft
+  FUNCTION EmbeddedC172DataFiles
+  HEADER shared/aircraft/c172/c172_data.h
+  FILES
+    ${sortie_c172_data_dir}/coefficients.csv
+    ${sortie_c172_data_dir}/structure_points.csv
+    ${sortie_c172_data_dir}/c172p_CLwbh.csv
+    ${sortie_c172_data_dir}/c172p_CLDf.csv
+    ${sortie_c172_data_dir}/c172p_CDwbh.csv
+    ${sortie_c172_data_dir}/c172p_CDDf.csv
+    ${sortie_c172_data_dir}/c172p_CYb.csv
+    ${sortie_c172_data_dir}/c172p_CYp.csv
+    ${sortie_c172_data_dir}/c172p_CYr.csv
+    ${sortie_c172_data_dir}/c172p_Clb.csv
+    ${sortie_c172_data_dir}/c172p_Clr.csv
+    ${sortie_c172_data_dir}/c172p_Cmdf.csv
+    ${sortie_c172_data_dir}/c172p_Cnb.csv
+    ${sortie_c172_data_dir}/c172p_kCLge.csv
+    ${sortie_c172_data_dir}/c172p_kCDge.csv
+    ${sortie_c172_data_dir}/naca640_2blade_C_THRUST.csv
+    ${sortie_c172_data_dir}/naca640_2blade_C_POWER.csv
+    ${sortie_c172_data_dir}/prop_75in2f_CT_MACH.csv
+    ${sortie_c172_data_dir}/prop_75in2f_CP_MACH.csv)
+target_link_libraries(sortie_c172_data PRIVATE Eigen3::Eigen)
+target_sources(sortie_core PRIVATE
+  aircraft/c172/c172_data.cc
+  aircraft/c172/c172_model.cc
+  aircraft/c172/c172_engine.cc
+  aircraft/c172/c172_aero.cc
+  aircraft/c172/c172_gear.cc
+  aircraft/c172/c172_step.cc
+  aircraft/c172/c172_flight_control.cc
+  aircraft/c172/c172_trim.cc
+  aircraft/c172/c172_performance.cc)
+target_link_libraries(sortie_core PRIVATE sortie_c172_data)
+
 add_subdirectory(wire)
 add_subdirectory(tools)
+# DEM loading through GDAL: I/O, so beside sortie_core, never inside it.
+add_subdirectory(environment/dem)

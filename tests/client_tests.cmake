@@ -19,3 +19,9 @@ target_compile_definitions(client_test PRIVATE
   SORTIE_BOT_PATH="$<TARGET_FILE:sortie-bot>"
   SORTIE_CTL_PATH="$<TARGET_FILE:sortie-ctl>")
 add_dependencies(client_test sortie-server sortie-bot sortie-ctl)
+
+# The bots' circuit flown by a C172 in the range's World (no sockets: the World's own
+# samples in, inputs out), in still air and in wind.
+sortie_add_test(bot_flight_test
+  SOURCES client/bot/circuit_test.cc
+  LIBS sortie_range sortie_bot_cli)

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "client/bot/circuit.h"
 #include "client/bot/strafe.h"
 #include "shared/math/units.h"
 #include "shared/weapons/ballistics.h"
@@ -116,13 +117,19 @@ std::expected<Target, Error> ResolveTarget(asio::io_context& io, const TargetReq
 
 namespace {
 
+control::ControlMode StickModeOf(const v1::SessionInfo& session) {
+  return session.control_mode() == v1::CONTROL_MODE_ASSISTED ? control::ControlMode::kAssisted
+                                                             : control::ControlMode::kNormal;
+}
+
 struct Pilot {
   Pilot(asio::io_context& io, int pilot_index, std::string pilot_callsign, Pattern pattern,
         std::uint32_t seed, const link::LinkOptions& options)
       : index(pilot_index),
         callsign(std::move(pilot_callsign)),
         link(io, options),
-        pattern(pattern, seed),
+        pattern_kind(pattern),
+        seed(seed),
         strafing(pattern == Pattern::kStrafe),
         input_timer(io),
         ping_timer(io) {}
@@ -130,10 +137,15 @@ struct Pilot {
   int index;
   std::string callsign;
   link::Link link;
-  PatternPilot pattern;
+  Pattern pattern_kind;
+  std::uint32_t seed;
+  // Made when the session's control mode is known (at the join): it decides how the
+  // pilot's stick flies its type.
+  std::optional<PatternPilot> pattern;
   bool strafing;
   std::optional<StrafePilot> strafe;      // made at the first state seen
   std::vector<StrafeTarget> targets;      // in the latest snapshot
+  std::optional<CircuitPilot> circuit;    // made at the join, from the session's runway
   asio::steady_timer input_timer;
   asio::steady_timer ping_timer;
 
@@ -150,12 +162,20 @@ struct Pilot {
   Clock::time_point next_input{};
   std::uint64_t snapshots = 0;  // received while flying
   std::uint32_t snapshot_rate_hz = 0;
+  control::ControlMode stick_mode = control::ControlMode::kNormal;
 };
 
 class Fleet {
  public:
-  Fleet(asio::io_context& io, const FleetOptions& options)
-      : io_(io), options_(options), stop_timer_(io), ballistics_(gun_, units::kStandardGravityMps2) {}
+  Fleet(asio::io_context& io, const FleetOptions& options, const vehicle::VehicleModels& models)
+      : io_(io),
+        options_(options),
+        stop_timer_(io),
+        models_(models),
+        gun_(vehicle::WithVehicle(options.aircraft,
+                                  [&]<class V>() { return V::Gun(models.template Get<V>()); })) {
+    if (gun_ != nullptr) ballistics_.emplace(*gun_, units::kStandardGravityMps2);
+  }
 
   FleetReport Run();
 
@@ -171,17 +191,45 @@ class Fleet {
   void Failed(Pilot& p, const std::string& message);
   // Once every pilot's link is closing nothing is left to wait for: end the run early.
   void EndIfAllDone();
+  // The circuit pilot for the session's first runway (where the server spawns types
+  // with landing gear), in its reported wind; fails naming what is missing.
+  std::expected<CircuitPilot, std::string> CircuitFor(const v1::SessionInfo& session) const;
 
   asio::io_context& io_;
   const FleetOptions& options_;
   asio::steady_timer stop_timer_;
-  // The strafing pilots' gunsight flies the F-16's gun with the server's ballistics
-  // (standard gravity: the model's 32.17 ft/s^2 differs by 1e-4, 0.6 mm of drop at 1 s).
-  const weapons::GunType gun_ = weapons::F16M61A1();
-  const weapons::Ballistics ballistics_;
+  // How the pilots' stick flies their type in the session's control mode.
+  RateStick StickFor(control::ControlMode mode) const {
+    return RateStick(vehicle::WithVehicle(options_.aircraft, [&]<class V>() {
+      return V::RateShaping(models_.template Get<V>(), mode);
+    }));
+  }
+
+  const vehicle::VehicleModels& models_;
+  // The strafing pilots' gunsight flies their type's gun with the server's ballistics
+  // (standard gravity); null for an unarmed type.
+  const weapons::GunType* gun_;
+  std::optional<weapons::Ballistics> ballistics_;
   std::vector<std::unique_ptr<Pilot>> pilots_;
   FleetReport report_;
 };
+
+std::expected<CircuitPilot, std::string> Fleet::CircuitFor(const v1::SessionInfo& session) const {
+  const vehicle::VehicleInfo& info = vehicle::InfoOf(options_.aircraft);
+  if (session.terrain().runways().empty())
+    return std::unexpected("circuit: session " + std::to_string(session.session_id()) + "'s terrain '" +
+                           session.terrain().name() + "' has no runway");
+  const v1::Runway& rw = session.terrain().runways(0);
+  CircuitRunway runway;
+  runway.threshold_ned_m = math::Vec3(rw.threshold_north_m(), rw.threshold_east_m(), -rw.elevation_m());
+  runway.heading_rad = units::DegToRad(rw.heading_deg());
+  runway.length_m = rw.length_m();
+  CircuitOptions circuit;
+  // The reported wind blows from wind_from_deg.
+  const double from = units::DegToRad(session.weather().wind_from_deg());
+  circuit.wind_ned_mps = -session.weather().wind_speed_mps() * math::Vec3(std::cos(from), std::sin(from), 0.0);
+  return CircuitPilot(runway, info.circuit, StickFor(StickModeOf(session)), circuit);
+}
 
 void Fleet::Failed(Pilot& p, const std::string& message) {
   ++report_.errors;
@@ -227,7 +275,7 @@ void Fleet::Start(Pilot& p) {
           join.set_session_id(options_.target.session_id);
           join.set_join_code(options_.target.join_code);
           join.set_callsign(p.callsign);
-          join.set_aircraft_type(v1::AIRCRAFT_TYPE_F16);
+          join.set_aircraft_type(static_cast<v1::AircraftType>(vehicle::InfoOf(options_.aircraft).wire_type));
           join.set_station_id("sortie-bot");
           p.link.AsyncJoinSession(join, [this, &p](link::Result<v1::Joined> joined) {
             if (!joined) return Failed(p, "JoinSession: " + joined.error().message);
@@ -241,6 +289,14 @@ void Fleet::OnJoined(Pilot& p, const v1::Joined& joined) {
   p.joined = true;
   p.joined_at = Clock::now();
   p.snapshot_rate_hz = joined.session().snapshot_rate_hz();
+  const control::ControlMode mode = StickModeOf(joined.session());
+  p.pattern.emplace(p.pattern_kind, p.seed, StickFor(mode));
+  p.stick_mode = mode;
+  if (p.pattern_kind == Pattern::kCircuit) {
+    auto circuit = CircuitFor(joined.session());
+    if (!circuit) return Failed(p, circuit.error());
+    p.circuit.emplace(std::move(*circuit));
+  }
   if (p.stopped) return Stop(p);  // joined after the end: leave again at once
   SchedulePing(p);
 }
@@ -262,7 +318,11 @@ void Fleet::OnSnapshot(Pilot& p, const v1::Snapshot& snapshot) {
       if (!other) return Failed(p, "malformed snapshot: " + other.error().message);
       if (!other->has_dynamics) p.targets.push_back({other->entity_id, other->position_ned_m, other->velocity_ned_mps});
     }
-    if (!p.strafe) p.strafe.emplace(gun_, ballistics_, StrafeOptions{});
+    if (!p.strafe && gun_ != nullptr) {
+      StrafeOptions strafing;
+      strafing.pilot_index = p.index;
+      p.strafe.emplace(*gun_, *ballistics_, StickFor(p.stick_mode), strafing);
+    }
   }
   // Fly from the first state seen: the pattern takes its altitude and throttle from it.
   if (!p.inputs_started) {
@@ -300,21 +360,26 @@ void Fleet::SendInput(Pilot& p) {
     }
     return;
   }
-  control::StickInput stick;
+  control::PilotControls controls;
   bool trigger = false;
   if (p.strafe) {
     const StrafeCommand command = p.strafe->Next(*p.own, p.targets, 1.0 / options_.rate_hz);
-    stick = command.stick;
+    controls.stick = command.stick;
     trigger = command.trigger;
-  } else {
-    stick = p.pattern.Next(*p.own, 1.0 / options_.rate_hz);
+  } else if (p.circuit) {
+    controls = p.circuit->Next(*p.own, 1.0 / options_.rate_hz);
+  } else if (p.pattern) {
+    controls.stick = p.pattern->Next(*p.own, 1.0 / options_.rate_hz);
   }
   link::Input input;
   input.trigger = trigger;
-  input.stick_roll = stick.roll;
-  input.stick_pitch = stick.pitch;
-  input.stick_yaw = stick.yaw;
-  input.throttle = stick.throttle;
+  input.stick_roll = controls.stick.roll;
+  input.stick_pitch = controls.stick.pitch;
+  input.stick_yaw = controls.stick.yaw;
+  input.throttle = controls.stick.throttle;
+  input.buttons = controls.buttons;
+  input.brake_left = controls.brake_left;
+  input.brake_right = controls.brake_right;
   if (auto sent = p.link.SendInput(input); !sent && !p.closing)
     Failed(p, "input: " + sent.error().message);
 }
@@ -412,6 +477,11 @@ FleetReport Fleet::Run() {
       report_.hits += p->own->hits;
       report_.targets_destroyed += p->own->targets_destroyed;
     }
+    if (p->circuit) {
+      const CircuitLeg leg = p->circuit->Leg();
+      ++report_.circuit_legs_at_end[static_cast<std::size_t>(leg)];
+      if (leg == CircuitLeg::kStopped) ++report_.circuits_landed;
+    }
     report_.snapshot_interval_us.Merge(s.snapshot_interval_us);
     report_.input_ack_us.Merge(s.input_ack_us);
     report_.round_trip_us.Merge(s.round_trip_us);
@@ -438,7 +508,17 @@ FleetReport Fleet::Run() {
 }  // namespace
 
 FleetReport RunFleet(asio::io_context& io, const FleetOptions& options) {
-  Fleet fleet(io, options);
+  // The pilots fly their type's own stick shaping and gun, from the models every
+  // client shares with the server.
+  auto models = vehicle::VehicleModels::Load();
+  if (!models) {
+    FleetReport failed;
+    failed.pilots = options.count;
+    failed.errors = 1;
+    failed.first_errors.push_back(models.error().message);
+    return failed;
+  }
+  Fleet fleet(io, options, *models);
   return fleet.Run();
 }
 
@@ -475,6 +555,15 @@ std::string FormatReport(const FleetReport& r, const FleetOptions& options) {
          Fixed(r.rounds_fired == 0 ? 0.0 : 100.0 * static_cast<double>(r.hits) / static_cast<double>(r.rounds_fired), 1) +
          " %), " + std::to_string(r.targets_destroyed) + " targets destroyed; " +
          std::to_string(r.event_batches_received) + " event batches received");
+  if (options.pattern == Pattern::kCircuit) {
+    std::string legs;
+    for (std::size_t leg = 0; leg < r.circuit_legs_at_end.size(); ++leg)
+      if (r.circuit_legs_at_end[leg] > 0)
+        legs += (legs.empty() ? "" : ", ") + std::to_string(r.circuit_legs_at_end[leg]) + " " +
+                ToString(static_cast<CircuitLeg>(leg));
+    line("circuits: " + std::to_string(r.circuits_landed) + " of " + std::to_string(r.joined) +
+         " landed and stopped" + (legs.empty() ? "" : "; at the end: " + legs));
+  }
   line("errors: " + std::to_string(r.errors));
   for (const std::string& e : r.first_errors) line("  " + e);
   if (r.errors > r.first_errors.size())

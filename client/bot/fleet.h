@@ -7,6 +7,7 @@
 // owned by the caller.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <expected>
 #include <functional>
@@ -14,11 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "client/bot/circuit.h"
 #include "client/bot/pattern.h"
 #include "client/link/endpoint.h"
 #include "client/link/histogram.h"
 #include "client/link/link.h"
 #include "shared/common/error.h"
+#include "shared/vehicle/registry.h"
 
 namespace sortie::bot {
 
@@ -56,6 +59,7 @@ struct FleetOptions {
   std::optional<Pattern> pattern;       // none: mixed (pilot k flies kAllPatterns[k % 4])
   std::string callsign_prefix = "BOT";  // pilot k (1-based) is PREFIX-k
   std::uint32_t seed = 20240601;        // random pattern: pilot k uses seed + k
+  vehicle::VehicleTypeIndex aircraft = 0;  // every pilot's type (the range's default)
   link::LinkOptions link;
   // After `seconds`: time allowed to leave the session and close.
   double grace_seconds = 3.0;
@@ -86,6 +90,10 @@ struct FleetReport {
   std::uint64_t hits = 0;
   std::uint64_t targets_destroyed = 0;
   std::uint64_t event_batches_received = 0;
+  // Circuits (circuit pattern): pilots stopped on the runway after their landing, and
+  // how many pilots were in each leg when the run ended (indexed by CircuitLeg).
+  std::uint64_t circuits_landed = 0;
+  std::array<std::uint64_t, kCircuitLegCount> circuit_legs_at_end{};
   link::Histogram snapshot_interval_us;
   link::Histogram input_ack_us;
   link::Histogram round_trip_us;

@@ -42,16 +42,33 @@ int Run(int argc, char** argv) {
   app.add_option("--rate", rate_hz, "inputs per second per pilot (default 100)")
       ->check(CLI::Range(1.0, 1000.0));
   app.add_option("--pattern", pattern_name,
-                 "level, orbit, figure-eight, random, strafe (gun runs on the session's targets) "
+                 "level, orbit, figure-eight, random, strafe (gun runs on the session's targets), "
+                 "circuit (take-off, a circuit and a landing on the session's runway) "
                  "or mixed (default mixed: the first four in turn)")
-      ->check(CLI::IsMember({"level", "orbit", "figure-eight", "random", "strafe", "mixed"}));
+      ->check(CLI::IsMember({"level", "orbit", "figure-eight", "random", "strafe", "circuit", "mixed"}));
   auto* token_opt =
       app.add_option("--token", token, "instructor token (default: read from <db>.token)");
   app.add_option("--db", database,
                  "the server's database; its token is read from <db>.token (default ./sortie.db)");
   app.add_option("--callsign-prefix", prefix, "pilot k flies as PREFIX-k (default BOT)");
+  std::string aircraft(vehicle::InfoOf(0).name);
+  app.add_option("--aircraft", aircraft, "the pilots' type: " + vehicle::VehicleNames() + " (default " + aircraft + ")");
   if (auto exit_code = sortie::ParseCommandLine(app, argc, argv, "sortie-bot")) return *exit_code;
 
+  const auto type = vehicle::FindVehicleByName(aircraft);
+  if (!type) {
+    std::cerr << "sortie-bot: --aircraft: '" << aircraft << "' is not a type this build flies (" << vehicle::VehicleNames()
+              << ")\n";
+    return 2;
+  }
+  if (pattern_name == "strafe" && !vehicle::InfoOf(*type).armed) {
+    std::cerr << "sortie-bot: --pattern strafe: the " << aircraft << " carries no gun\n";
+    return 2;
+  }
+  if (pattern_name == "circuit" && vehicle::InfoOf(*type).circuit.rotate_mps <= 0.0) {
+    std::cerr << "sortie-bot: --pattern circuit: the " << aircraft << " has no landing gear to fly a circuit on\n";
+    return 2;
+  }
   auto endpoint = link::ParseEndpoint(server);
   if (!endpoint) {
     std::cerr << "sortie-bot: --server: " << endpoint.error().message << "\n";
@@ -95,6 +112,7 @@ int Run(int argc, char** argv) {
   options.rate_hz = rate_hz;
   if (pattern_name != "mixed") options.pattern = bot::ParsePattern(pattern_name);
   options.callsign_prefix = prefix;
+  options.aircraft = *type;
   const bot::FleetReport report = bot::RunFleet(io, options);
   std::cout << bot::FormatReport(report, options) << std::flush;
   return report.Ok() ? 0 : 1;

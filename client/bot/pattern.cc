@@ -4,7 +4,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "shared/aircraft/f16/f16_flight_control.h"
 #include "shared/math/rotation.h"
 #include "shared/math/units.h"
 
@@ -20,7 +19,6 @@ constexpr double kFigureEightBankDeg = 45.0;
 constexpr double kBankGain = 1.5;
 constexpr double kAltitudeGain = 0.002;
 constexpr double kFlightPathGain = 1.0;
-constexpr double kNegligibleRateRadps = 1e-4;
 
 double Wrap(double angle_rad) { return std::remainder(angle_rad, 2.0 * std::numbers::pi); }
 
@@ -38,6 +36,8 @@ const char* ToString(Pattern pattern) {
       return "random";
     case Pattern::kStrafe:
       return "strafe";
+    case Pattern::kCircuit:
+      return "circuit";
   }
   return "unknown";
 }
@@ -45,35 +45,17 @@ const char* ToString(Pattern pattern) {
 std::optional<Pattern> ParsePattern(std::string_view name) {
   for (Pattern p : kAllPatterns)
     if (name == ToString(p)) return p;
-  if (name == ToString(Pattern::kStrafe)) return Pattern::kStrafe;
+  for (Pattern p : {Pattern::kStrafe, Pattern::kCircuit})
+    if (name == ToString(p)) return p;
   return std::nullopt;
 }
 
-double StickForRate(int axis, double rate_radps) {
-  const control::StickShaping shaping = aircraft::F16StickShaping();
-  const auto rate_of = [&](double stick) {
-    control::StickInput input;
-    (axis == 0 ? input.roll : axis == 1 ? input.pitch : input.yaw) = stick;
-    return control::ShapeStick(shaping, input)[axis];
-  };
-  const double max_rate = rate_of(1.0);
-  const double wanted = std::clamp(std::fabs(rate_radps), 0.0, max_rate);
-  // Below this the wish is rounding noise; inverting it would sit on the dead zone's edge.
-  if (wanted < kNegligibleRateRadps) return 0.0;
-  // The shaping is odd and increasing in the deflection: bisect on 0..1.
-  double low = 0.0, high = 1.0;
-  for (int i = 0; i < 40; ++i) {
-    const double mid = 0.5 * (low + high);
-    (rate_of(mid) < wanted ? low : high) = mid;
-  }
-  return std::copysign(high, rate_radps);
-}
-
-PatternPilot::PatternPilot(Pattern pattern, std::uint32_t seed)
-    : pattern_(pattern), random_(seed) {}
+PatternPilot::PatternPilot(Pattern pattern, std::uint32_t seed, RateStick stick)
+    : pattern_(pattern), stick_(std::move(stick)), random_(seed) {}
 
 control::StickInput HoldBankAndAltitude(const wire::EntitySample& own, double bank_rad, double altitude_m,
-                                        double throttle, double max_flight_path_rad) {
+                                        double throttle, RateStick& rate_stick, double dt_s,
+                                        double max_flight_path_rad) {
   const math::EulerZyx euler = math::EulerFromQuat(own.q_ned_from_body);
   const double speed = std::max(own.velocity_ned_mps.norm(), 1.0);
   const double flight_path = std::asin(std::clamp(-own.velocity_ned_mps.z() / speed, -1.0, 1.0));
@@ -93,16 +75,18 @@ control::StickInput HoldBankAndAltitude(const wire::EntitySample& own, double ba
       turn + kFlightPathGain * (wanted_path - flight_path) / std::max(std::cos(bank), 0.5),
       -max_pitch, max_pitch);
 
+  const math::Vec3 deflection =
+      rate_stick.Stick(math::Vec3(roll_rate, pitch_rate, 0.0), own.omega_body_radps, dt_s);
   control::StickInput stick;
-  stick.roll = StickForRate(0, roll_rate);
-  stick.pitch = StickForRate(1, pitch_rate);
-  stick.yaw = 0.0;
+  stick.roll = deflection.x();
+  stick.pitch = deflection.y();
+  stick.yaw = rate_stick.CommandsRates() ? 0.0 : deflection.z();
   stick.throttle = throttle;
   return stick;
 }
 
-control::StickInput PatternPilot::Hold(const wire::EntitySample& own, double bank_rad) const {
-  return HoldBankAndAltitude(own, bank_rad, altitude_m_, throttle_);
+control::StickInput PatternPilot::Hold(const wire::EntitySample& own, double bank_rad, double dt_s) {
+  return HoldBankAndAltitude(own, bank_rad, altitude_m_, throttle_, stick_, dt_s);
 }
 
 control::StickInput PatternPilot::Next(const wire::EntitySample& own, double dt_s) {
@@ -115,10 +99,11 @@ control::StickInput PatternPilot::Next(const wire::EntitySample& own, double dt_
   }
   switch (pattern_) {
     case Pattern::kLevel:
-    case Pattern::kStrafe:  // flown by StrafePilot, which needs the targets; level without them
-      return Hold(own, 0.0);
+    case Pattern::kStrafe:   // flown by StrafePilot, which needs the targets; level without them
+    case Pattern::kCircuit:  // flown by CircuitPilot, which needs the runway; level without it
+      return Hold(own, 0.0, dt_s);
     case Pattern::kOrbit:
-      return Hold(own, units::DegToRad(kOrbitBankDeg));
+      return Hold(own, units::DegToRad(kOrbitBankDeg), dt_s);
     case Pattern::kFigureEight: {
       turned_rad_ += Wrap(euler.yaw_rad - last_heading_rad_);
       last_heading_rad_ = euler.yaw_rad;
@@ -127,7 +112,7 @@ control::StickInput PatternPilot::Next(const wire::EntitySample& own, double dt_
         direction_ = -direction_;
         turned_rad_ = 0.0;
       }
-      return Hold(own, direction_ * units::DegToRad(kFigureEightBankDeg));
+      return Hold(own, direction_ * units::DegToRad(kFigureEightBankDeg), dt_s);
     }
     case Pattern::kRandom: {
       random_left_s_ -= dt_s;
@@ -144,7 +129,7 @@ control::StickInput PatternPilot::Next(const wire::EntitySample& own, double dt_
       if (std::fabs(euler.roll_rad) > units::DegToRad(kRandomBankLimitDeg) ||
           std::fabs(euler.pitch_rad) > units::DegToRad(kRandomPitchLimitDeg) ||
           std::fabs(altitude - altitude_m_) > kRandomAltitudeBandM)
-        return Hold(own, 0.0);
+        return Hold(own, 0.0, dt_s);
       control::StickInput stick = random_stick_;
       stick.throttle = throttle_;
       return stick;

@@ -10,6 +10,7 @@
 #include <random>
 #include <string_view>
 
+#include "client/bot/rate_stick.h"
 #include "shared/control/stick_shaping.h"
 #include "shared/wire/entity_state.h"
 
@@ -21,12 +22,13 @@ enum class Pattern {
   kFigureEight,  // 45 degrees of bank, reversed after each full circle
   kRandom,       // random stick from a fixed seed, bounded, inside an envelope
   kStrafe,       // gun runs on the nearest target in the snapshots (strafe.h); not in "mixed"
+  kCircuit,      // take-off, a circuit and a landing on the session's runway (circuit.h); not in "mixed"
 };
 
 inline constexpr Pattern kAllPatterns[] = {Pattern::kLevel, Pattern::kOrbit, Pattern::kFigureEight,
                                            Pattern::kRandom};
 
-const char* ToString(Pattern pattern);  // "level", "orbit", "figure-eight", "random", "strafe"
+const char* ToString(Pattern pattern);  // "level", "orbit", "figure-eight", "random", "strafe", "circuit"
 // One of the names above; nothing for anything else ("mixed" is the caller's business).
 std::optional<Pattern> ParsePattern(std::string_view name);
 
@@ -42,8 +44,9 @@ inline constexpr double kRandomHoldS = 0.5;            // a random stick positio
 
 class PatternPilot {
  public:
-  // `seed` only matters for kRandom (fixed per pilot, so runs repeat).
-  PatternPilot(Pattern pattern, std::uint32_t seed);
+  // `seed` only matters for kRandom (fixed per pilot, so runs repeat); `stick` is how
+  // the pilot's type turns wanted rates into stick.
+  PatternPilot(Pattern pattern, std::uint32_t seed, RateStick stick);
 
   // The stick for the next `dt_s` seconds given the aircraft's latest state. The first
   // call fixes the altitude to hold and the throttle (held as the aircraft had it).
@@ -56,9 +59,10 @@ class PatternPilot {
 
  private:
   // Stick toward a bank angle while holding the starting altitude.
-  control::StickInput Hold(const wire::EntitySample& own, double bank_rad) const;
+  control::StickInput Hold(const wire::EntitySample& own, double bank_rad, double dt_s);
 
   Pattern pattern_;
+  RateStick stick_;
   std::mt19937 random_;
   bool started_ = false;
   double altitude_m_ = 0.0;
@@ -72,15 +76,12 @@ class PatternPilot {
   double random_left_s_ = 0.0;
 };
 
-// The stick deflection (-1..1) that makes the F-16's stick shaping command `rate_radps`
-// about `axis` (0 roll, 1 pitch, 2 yaw); the rate is clamped to what full stick gives,
-// and below 1e-4 rad/s (rounding noise) the stick stays centred.
-double StickForRate(int axis, double rate_radps);
-
 // The patterns' small autopilot: stick toward `bank_rad` while steering the flight path
-// toward `altitude_m` (at most `max_flight_path_rad` up or down), throttle as given.
+// toward `altitude_m` (at most `max_flight_path_rad` up or down), throttle as given,
+// through `stick` for the next `dt_s` seconds.
 inline constexpr double kMaxFlightPathRad = 0.05;
 control::StickInput HoldBankAndAltitude(const wire::EntitySample& own, double bank_rad, double altitude_m,
-                                        double throttle, double max_flight_path_rad = kMaxFlightPathRad);
+                                        double throttle, RateStick& stick, double dt_s,
+                                        double max_flight_path_rad = kMaxFlightPathRad);
 
 }  // namespace sortie::bot

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 #include "client/bot/pattern.h"
 #include "shared/math/rotation.h"
@@ -22,15 +23,16 @@ constexpr double kAimYawGain = 1.0;
 constexpr double kAimBankGain = 4.0;        // rad of bank per rad of lateral miss
 constexpr double kMaxAimBankRad = 0.5;
 constexpr double kMaxAimPitchRateDegS = 8.0;
-// Turning in toward the target: bank per radian of bearing error, at most 45 degrees;
-// the attack starts within this bearing.
+// Turning back toward the target: bank per radian of bearing error, at most 70 degrees
+// (a 2.9 g turn, within the patterns' 8 deg/s pitch rate at 180 m/s); the attack starts
+// within this bearing.
 constexpr double kTurnBankGain = 1.5;
-constexpr double kMaxTurnBankRad = std::numbers::pi / 4.0;
+constexpr double kMaxTurnBankRad = 70.0 * std::numbers::pi / 180.0;
 constexpr double kAttackBearingRad = 0.15;
 // Breaking off: climb at up to this flight-path angle back to the pattern altitude.
 constexpr double kClimbFlightPathRad = 0.25;
-// Outbound, the pilot flies away until this far beyond the run-in distance.
-constexpr double kOutboundMarginM = 1500.0;
+// Out of rounds or targets: a gentle orbit.
+constexpr double kOrbitBankRad = 30.0 * std::numbers::pi / 180.0;
 
 double Wrap(double angle_rad) { return std::remainder(angle_rad, 2.0 * std::numbers::pi); }
 
@@ -50,37 +52,41 @@ const char* ToString(StrafePilot::Phase phase) {
       return "attack";
     case StrafePilot::Phase::kBreak:
       return "break";
+    case StrafePilot::Phase::kDone:
+      return "done";
   }
   return "unknown";
 }
 
-StrafePilot::StrafePilot(const weapons::GunType& gun, const weapons::Ballistics& ballistics, StrafeOptions options)
-    : gun_(gun), ballistics_(ballistics), options_(options) {}
+StrafePilot::StrafePilot(const weapons::GunType& gun, const weapons::Ballistics& ballistics, RateStick stick,
+                         StrafeOptions options)
+    : gun_(gun), ballistics_(ballistics), stick_(std::move(stick)), options_(options) {}
 
-const StrafeTarget* StrafePilot::Choose(const wire::EntitySample& own, std::span<const StrafeTarget> targets) {
-  // Keep the target chosen while it exists; else the nearest.
+const StrafeTarget* StrafePilot::Choose(const wire::EntitySample&, std::span<const StrafeTarget> targets) {
+  // Keep the target chosen while it exists; else this pilot's share of those left.
   if (target_id_)
     for (const StrafeTarget& t : targets)
       if (t.id == *target_id_) return &t;
-  const StrafeTarget* best = nullptr;
-  double best_distance = std::numeric_limits<double>::infinity();
-  for (const StrafeTarget& t : targets) {
-    const double d = HorizontalDistance(own.position_ned_m, t.position_ned_m);
-    if (d < best_distance) {
-      best_distance = d;
-      best = &t;
-    }
+  if (targets.empty()) {
+    target_id_.reset();
+    return nullptr;
   }
-  target_id_ = best ? std::optional(best->id) : std::nullopt;
-  return best;
+  std::vector<const StrafeTarget*> by_id;
+  for (const StrafeTarget& t : targets) by_id.push_back(&t);
+  std::sort(by_id.begin(), by_id.end(), [](const StrafeTarget* a, const StrafeTarget* b) { return a->id < b->id; });
+  const StrafeTarget* chosen = by_id[static_cast<std::size_t>(options_.pilot_index) % by_id.size()];
+  target_id_ = chosen->id;
+  ++targets_chosen_;
+  return chosen;
 }
 
-StrafeCommand StrafePilot::Attack(const wire::EntitySample& own, const StrafeTarget& target) {
+StrafeCommand StrafePilot::Attack(const wire::EntitySample& own, const StrafeTarget& target, double dt_s) {
   const math::Mat3 r = own.q_ned_from_body.toRotationMatrix();
   const math::Vec3 muzzle = own.position_ned_m + r * gun_.muzzle_body_m;
   const math::Vec3 round_velocity = own.velocity_ned_mps + r * (gun_.muzzle_velocity_mps * gun_.boresight_body);
+  // A target's reported position is its base: aim at the middle of a vehicle.
   math::Vec3 aim = target.position_ned_m;
-  if (std::fabs(-aim.z() - options_.ground_altitude_m) < 1.0) aim.z() -= options_.ground_aim_height_m;
+  aim.z() -= options_.ground_aim_height_m;
   const weapons::SightSolution sight =
       weapons::SolveSight(ballistics_, muzzle, round_velocity, aim, target.velocity_ned_mps, gun_.max_time_of_flight_s);
   // The error to null, in body axes, as angles seen from the gun: the sight's miss when
@@ -104,29 +110,34 @@ StrafeCommand StrafePilot::Attack(const wire::EntitySample& own, const StrafeTar
   const double roll_rate = std::clamp(1.5 * Wrap(bank - euler.roll_rad), -units::DegToRad(kMaxRollRateDegS),
                                       units::DegToRad(kMaxRollRateDegS));
   StrafeCommand c;
-  c.stick.roll = StickForRate(0, roll_rate);
-  c.stick.pitch = StickForRate(1, pitch_rate);
-  c.stick.yaw = StickForRate(2, yaw_rate);
+  const math::Vec3 stick = stick_.Stick(math::Vec3(roll_rate, pitch_rate, yaw_rate), own.omega_body_radps, dt_s);
+  c.stick.roll = stick.x();
+  c.stick.pitch = stick.y();
+  c.stick.yaw = stick.z();
   c.stick.throttle = throttle_;
   c.trigger = sight.valid && sight.range_m <= options_.fire_range_m &&
               sight.miss_ned_m.norm() <= options_.aim_tolerance_m;
   return c;
 }
 
-StrafeCommand StrafePilot::Next(const wire::EntitySample& own, std::span<const StrafeTarget> targets, double) {
+StrafeCommand StrafePilot::Next(const wire::EntitySample& own, std::span<const StrafeTarget> targets, double dt_s) {
   if (!started_) {
     started_ = true;
     altitude_m_ = -own.position_ned_m.z();
     throttle_ = std::clamp(own.throttle, 0.0, 1.0);
   }
-  const StrafeTarget* target = Choose(own, targets);
-  const math::EulerZyx euler = math::EulerFromQuat(own.q_ned_from_body);
-  const double height = -own.position_ned_m.z() - options_.ground_altitude_m;
   StrafeCommand c;
+  // An empty gun, or nothing left to shoot: the circuit is over.
+  if (own.rounds_left == 0 && fired_) phase_ = Phase::kDone;
+  const StrafeTarget* target = phase_ == Phase::kDone ? nullptr : Choose(own, targets);
   if (target == nullptr) {
-    c.stick = HoldBankAndAltitude(own, 0.0, altitude_m_, throttle_);
+    if (fired_ || phase_ == Phase::kDone) phase_ = Phase::kDone;
+    c.stick = HoldBankAndAltitude(own, phase_ == Phase::kDone ? kOrbitBankRad : 0.0, altitude_m_, throttle_, stick_,
+                                  dt_s);
     return c;
   }
+  const math::EulerZyx euler = math::EulerFromQuat(own.q_ned_from_body);
+  const double height = target->position_ned_m.z() - own.position_ned_m.z();  // above the target's base
   const double distance = HorizontalDistance(own.position_ned_m, target->position_ned_m);
   const double slant = (target->position_ned_m - own.position_ned_m).norm();
   const double bearing_error = Wrap(Bearing(own.position_ned_m, target->position_ned_m) - euler.yaw_rad);
@@ -142,7 +153,11 @@ StrafeCommand StrafePilot::Next(const wire::EntitySample& own, std::span<const S
       if (-own.position_ned_m.z() >= altitude_m_ - 50.0) phase_ = Phase::kOutbound;
       break;
     case Phase::kOutbound:
-      if (distance > options_.run_in_distance_m + kOutboundMarginM) phase_ = Phase::kTurnIn;
+      // Past the target far enough to turn back onto a run: a teardrop. A target ahead
+      // (the next one, chosen after a kill) needs no extension, only room.
+      if ((distance > options_.extend_distance_m && std::fabs(bearing_error) > std::numbers::pi / 2.0) ||
+          (std::fabs(bearing_error) <= std::numbers::pi / 2.0 && distance > options_.fire_range_m + options_.break_range_m))
+        phase_ = Phase::kTurnIn;
       break;
     case Phase::kTurnIn:
       if (distance < options_.fire_range_m + options_.break_range_m) {
@@ -152,24 +167,28 @@ StrafeCommand StrafePilot::Next(const wire::EntitySample& own, std::span<const S
         ++passes_;
       }
       break;
+    case Phase::kDone:
+      break;
   }
   switch (phase_) {
-    case Phase::kAttack:
-      return Attack(own, *target);
-    case Phase::kBreak:
-      c.stick = HoldBankAndAltitude(own, 0.0, altitude_m_, throttle_, kClimbFlightPathRad);
-      return c;
-    case Phase::kOutbound: {
-      // Away from the target: its bearing plus half a turn.
-      const double away = Wrap(bearing_error + std::numbers::pi);
-      c.stick = HoldBankAndAltitude(own, std::clamp(kTurnBankGain * away, -kMaxTurnBankRad, kMaxTurnBankRad),
-                                    altitude_m_, throttle_);
+    case Phase::kAttack: {
+      c = Attack(own, *target, dt_s);
+      if (c.trigger && own.rounds_left > 0) fired_ = true;
       return c;
     }
+    case Phase::kBreak:
+      c.stick = HoldBankAndAltitude(own, 0.0, altitude_m_, throttle_, stick_, dt_s, kClimbFlightPathRad);
+      return c;
+    case Phase::kOutbound:
+      c.stick = HoldBankAndAltitude(own, 0.0, altitude_m_, throttle_, stick_, dt_s);
+      return c;
     case Phase::kTurnIn:
       c.stick = HoldBankAndAltitude(
-          own, std::clamp(kTurnBankGain * bearing_error, -kMaxTurnBankRad, kMaxTurnBankRad), altitude_m_, throttle_);
+          own, std::clamp(kTurnBankGain * bearing_error, -kMaxTurnBankRad, kMaxTurnBankRad), altitude_m_, throttle_,
+          stick_, dt_s);
       return c;
+    case Phase::kDone:
+      break;
   }
   return c;
 }

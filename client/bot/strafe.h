@@ -1,8 +1,11 @@
 // The strafing pilot: sortie-bot's gunnery pattern, and the pilot the World's gunnery
-// tests fly. It picks the nearest target it sees, runs in on it in a shallow dive, aims
-// with the gunsight (weapons::SolveSight, the server's own ballistics), fires bursts
-// while the sight says the rounds will pass within a few metres, breaks off before it
-// gets close or low, climbs back to its pattern altitude outbound and turns in again.
+// tests fly. A gunnery circuit: it takes a target of its own (pilots of one fleet spread
+// over the targets by their index), runs in on it in a shallow dive, aims with the
+// gunsight (weapons::SolveSight, the server's own ballistics), fires bursts while the
+// sight says the rounds will pass within a few metres, pulls off before it gets close
+// or low, extends past the target climbing back to its pattern altitude, turns back
+// and runs in again: on the same target while it stands, on the next when it is
+// destroyed, until the gun is empty or no target is left (then it orbits).
 // Pure logic (no clocks, no I/O); one pilot per object; any thread, one at a time.
 #pragma once
 
@@ -10,6 +13,7 @@
 #include <optional>
 #include <span>
 
+#include "client/bot/rate_stick.h"
 #include "shared/control/stick_shaping.h"
 #include "shared/math/types.h"
 #include "shared/weapons/ballistics.h"
@@ -19,16 +23,19 @@
 namespace sortie::bot {
 
 struct StrafeOptions {
-  double ground_altitude_m = 0.0;     // the range's flat ground
-  double run_in_distance_m = 5000.0;  // horizontal distance the attack starts from
-  double fire_range_m = 2000.0;       // fire only inside this slant range
-  double break_range_m = 700.0;       // break off inside this slant range
-  double min_height_m = 150.0;        // or below this height above the ground
+  double run_in_distance_m = 3500.0;  // horizontal distance the attack starts from
+  double fire_range_m = 1800.0;       // fire only inside this slant range
+  double break_range_m = 600.0;       // break off inside this slant range
+  double extend_distance_m = 2500.0;  // after the pass, fly on this far past the target before turning back
+  double min_height_m = 150.0;        // or below this height above the target
   double aim_tolerance_m = 2.5;       // fire when the sight's miss is within this
   double max_dive_deg = 20.0;         // steeper than this: break
   // A ground target's reported position is where it stands: aim this far above it,
   // at the middle of a vehicle.
   double ground_aim_height_m = 1.2;
+  // Pilot k of a fleet of n takes target k mod n (by id) when it chooses, so a fleet
+  // spreads over the targets instead of queueing on the nearest.
+  int pilot_index = 0;
 };
 
 struct StrafeTarget {
@@ -44,10 +51,12 @@ struct StrafeCommand {
 
 class StrafePilot {
  public:
-  enum class Phase { kOutbound, kTurnIn, kAttack, kBreak };
+  enum class Phase { kOutbound, kTurnIn, kAttack, kBreak, kDone };
 
-  // Pre: `gun` and `ballistics` outlive the pilot.
-  StrafePilot(const weapons::GunType& gun, const weapons::Ballistics& ballistics, StrafeOptions options = {});
+  // Pre: `gun` and `ballistics` outlive the pilot. `stick` is how the pilot's type turns
+  // wanted rates into stick.
+  StrafePilot(const weapons::GunType& gun, const weapons::Ballistics& ballistics, RateStick stick,
+              StrafeOptions options = {});
 
   // The stick and trigger for the next `dt_s` seconds, given the aircraft's latest
   // state and the targets in sight. The first call fixes the pattern altitude (the
@@ -57,13 +66,15 @@ class StrafePilot {
   Phase CurrentPhase() const { return phase_; }
   std::optional<std::uint32_t> TargetId() const { return target_id_; }
   std::uint32_t Passes() const { return passes_; }  // attacks begun
+  std::uint32_t TargetsChosen() const { return targets_chosen_; }
 
  private:
   const StrafeTarget* Choose(const wire::EntitySample& own, std::span<const StrafeTarget> targets);
-  StrafeCommand Attack(const wire::EntitySample& own, const StrafeTarget& target);
+  StrafeCommand Attack(const wire::EntitySample& own, const StrafeTarget& target, double dt_s);
 
   const weapons::GunType& gun_;
   const weapons::Ballistics& ballistics_;
+  RateStick stick_;
   StrafeOptions options_;
   bool started_ = false;
   double altitude_m_ = 0.0;
@@ -71,6 +82,8 @@ class StrafePilot {
   Phase phase_ = Phase::kTurnIn;
   std::optional<std::uint32_t> target_id_;
   std::uint32_t passes_ = 0;
+  std::uint32_t targets_chosen_ = 0;
+  bool fired_ = false;  // has pulled the trigger with rounds left
 };
 
 const char* ToString(StrafePilot::Phase phase);

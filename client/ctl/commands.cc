@@ -297,6 +297,17 @@ int Controller::Remove(std::uint32_t session_id, std::uint32_t entity_id) {
               });
 }
 
+int Controller::SetWeather(std::uint32_t session_id, const v1::Weather& weather) {
+  v1::InstructorCommand command;
+  command.set_session_id(session_id);
+  *command.mutable_set_weather() = weather;
+  return Send("weather " + std::to_string(session_id), command, [&](const v1::CommandAck& ack) {
+    return "weather of session " + std::to_string(ack.session_id()) + " set at tick " + std::to_string(ack.tick()) +
+           Format(" (wind from %03.0f deg at %.1f m/s, turbulence ", weather.wind_from_deg(), weather.wind_speed_mps()) +
+           v1::Turbulence_Name(weather.turbulence()) + ")";
+  });
+}
+
 int Controller::SetSnapshotRate(std::uint32_t session_id, std::uint32_t hz) {
   v1::InstructorCommand command;
   command.set_session_id(session_id);

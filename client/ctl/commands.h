@@ -38,6 +38,8 @@ class Controller {
   int Reposition(std::uint32_t session_id, const v1::InstructorCommand::Reposition& where);
   int Remove(std::uint32_t session_id, std::uint32_t entity_id);
   int SetSnapshotRate(std::uint32_t session_id, std::uint32_t hz);
+  // Sets a session's wind and turbulence (prints the seed the gusts start from).
+  int SetWeather(std::uint32_t session_id, const v1::Weather& weather);
   // Places targets (prints their ids) or removes one.
   int PlaceTargets(std::uint32_t session_id, const v1::InstructorCommand::PlaceTargets& placement);
   int RemoveTarget(std::uint32_t session_id, std::uint32_t entity_id);

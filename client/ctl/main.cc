@@ -147,6 +147,24 @@ int Run(int argc, char** argv) {
   create->add_option("--spawn-altitude", spawn_altitude,
                      "metres above mean sea level aircraft appear at (default 3000; low for strafing)");
   create->add_option("--spawn-airspeed", spawn_airspeed, "metres per second aircraft appear at (default 160)");
+  std::string control_mode;
+  create->add_option("--control-mode", control_mode,
+                     "normal (each type's own) or assisted (a trainer's rate command) (default normal)")
+      ->check(CLI::IsMember({"normal", "assisted"}));
+  bool spawn_in_air = false;
+  create->add_flag("--spawn-in-air", spawn_in_air, "types with landing gear start in the air too (not on the runway)");
+  // The weather, for `session create` and `weather`.
+  double wind_kt = 0.0, wind_from = 0.0;
+  std::string turbulence = "none";
+  std::uint64_t weather_seed = 0;
+  const auto add_weather = [&](CLI::App* c) {
+    c->add_option("--wind-kt", wind_kt, "steady wind at 10 m above the ground, knots (0..100)");
+    c->add_option("--wind-from", wind_from, "direction the wind blows from, degrees true (0..360)");
+    c->add_option("--turbulence", turbulence, "none, light, moderate or severe (Dryden, MIL-F-8785C)")
+        ->check(CLI::IsMember({"none", "light", "moderate", "severe"}));
+    c->add_option("--weather-seed", weather_seed, "the gusts' seed (default: the server picks)");
+  };
+  add_weather(create);
   CLI::App* list = session->add_subcommand("list", "list the server's sessions");
   struct Verb {
     const char* name;
@@ -218,6 +236,9 @@ int Run(int argc, char** argv) {
   CLI::App* remove_target = target->add_subcommand("remove", "take a target off the range");
   remove_target->add_option("SESSION", session_id, "session id")->required();
   remove_target->add_option("ENTITY", entity_id, "target (entity) id")->required();
+  CLI::App* weather = app.add_subcommand("weather", "set a session's wind and turbulence");
+  weather->add_option("SESSION", session_id, "session id")->required();
+  add_weather(weather);
   CLI::App* score = app.add_subcommand("score", "a session's gunnery scores");
   score->add_option("SESSION", session_id, "session id")->required();
 
@@ -257,8 +278,21 @@ int Run(int argc, char** argv) {
     std::cerr << "sortie-ctl: --server: " << endpoint.error().message << "\n";
     return 2;
   }
+  v1::Weather weather_request;
+  weather_request.set_wind_speed_mps(wind_kt * 1852.0 / 3600.0);
+  weather_request.set_wind_from_deg(wind_from);
+  weather_request.set_turbulence(turbulence == "light"      ? v1::TURBULENCE_LIGHT
+                                 : turbulence == "moderate" ? v1::TURBULENCE_MODERATE
+                                 : turbulence == "severe"   ? v1::TURBULENCE_SEVERE
+                                                            : v1::TURBULENCE_NONE);
+  weather_request.set_seed(weather_seed);
   v1::CreateSession create_request;
   if (create->parsed()) {
+    create_request.set_control_mode(control_mode == "assisted" ? v1::CONTROL_MODE_ASSISTED : v1::CONTROL_MODE_NORMAL);
+    create_request.set_spawn_in_air(spawn_in_air);
+    // Only a weather given here overrides the range's default.
+    for (const char* option : {"--wind-kt", "--wind-from", "--turbulence", "--weather-seed"})
+      if (create->count(option) > 0) *create_request.mutable_weather() = weather_request;
     create_request.set_name(name);
     create_request.set_join_code(join_code);
     create_request.set_snapshot_rate_hz(snapshot_rate);
@@ -316,6 +350,7 @@ int Run(int argc, char** argv) {
   }
   if (remove_target->parsed()) return controller.RemoveTarget(session_id, entity_id);
   if (score->parsed()) return controller.Scores(session_id);
+  if (weather->parsed()) return controller.SetWeather(session_id, weather_request);
   std::cerr << "sortie-ctl: no command given\n" << app.help();
   return 2;
 }

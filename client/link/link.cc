@@ -752,6 +752,8 @@ Result<std::uint32_t> Link::SendInput(const Input& input) {
   p->set_throttle(static_cast<float>(input.throttle));
   p->set_trigger(input.trigger);
   p->set_buttons(input.buttons);
+  p->set_brake_left(static_cast<float>(input.brake_left));
+  p->set_brake_right(static_cast<float>(input.brake_right));
   if (!c.Send(m)) return std::unexpected(*c.failure);
   ++c.stats.inputs_sent;
   // Without an aircraft no snapshot will ever acknowledge it (the server refuses it).

@@ -91,7 +91,9 @@ struct Input {
   double stick_yaw = 0.0;    // -1 .. 1
   double throttle = 0.0;     // 0 .. 1
   bool trigger = false;
-  std::uint32_t buttons = 0;
+  std::uint32_t buttons = 0;  // PilotInput.buttons (trim, flaps)
+  double brake_left = 0.0;    // 0 (released) .. 1 (full): wheel brakes, types with gear
+  double brake_right = 0.0;
 };
 
 // What a link measured. Durations in microseconds.

@@ -38,27 +38,18 @@ void AppendFixed(std::string& out, long long q, int decimals) {
   out += text;
 }
 
+// How an entity is called and tagged in Tacview: what its record says, else what its
+// kind suggests (a record from before the debrief knew).
 struct Looks {
-  const char* type;
-  const char* name;
+  std::string type;
+  std::string name;
 };
-
-// What an aircraft type or a target mesh is called and tagged as in Tacview.
-Looks AircraftLooks(const std::string& type) {
-  if (type == "f16") return {"Air+FixedWing", "F-16C"};
-  if (type == "c172") return {"Air+FixedWing", "C172"};
-  if (type == "quadrotor" || type == "drone") return {"Air+Rotorcraft", "Quadrotor"};
-  return {"Air+FixedWing", "Aircraft"};
-}
-
-Looks TargetLooks(const std::string& mesh) {
-  if (mesh == "truck") return {"Ground+Vehicle", "Truck"};
-  if (mesh == "tank") return {"Ground+Heavy+Armor+Vehicle+Tank", "Tank"};
-  if (mesh == "container") return {"Ground+Static+Container", "Shipping container"};
-  if (mesh == "banner") return {"Air+Minor+Decoy", "Towed banner"};
-  if (mesh == "drone") return {"Air+Light+FixedWing", "Target drone"};
-  if (mesh == "f16") return {"Air+FixedWing", "F-16C"};
-  return {"Ground+Static+Building", "Target"};
+Looks LooksOf(const db::EntityRecord& e) {
+  const bool target = e.kind == "target";
+  Looks looks{e.acmi_type, e.display_name};
+  if (looks.type.empty()) looks.type = target ? "Ground+Static+Building" : "Air+FixedWing";
+  if (looks.name.empty()) looks.name = target ? "Target" : e.type.empty() ? "Aircraft" : e.type;
+  return looks;
 }
 
 bool IsTarget(const db::EntityRecord* e) { return e != nullptr && e->kind == "target"; }
@@ -195,16 +186,24 @@ void AcmiEncoder::Declare(std::uint32_t entity, Object& o) {
   if (o.entity == nullptr) {
     line_ += ",Type=Misc+Minor,Name=Object " + std::to_string(entity);
   } else if (IsTarget(o.entity)) {
-    const Looks looks = TargetLooks(o.entity->type);
-    line_ += std::string(",Type=") + looks.type + ",Name=" + AcmiEscape(looks.name);
+    const Looks looks = LooksOf(*o.entity);
+    line_ += ",Type=" + AcmiEscape(looks.type) + ",Name=" + AcmiEscape(looks.name);
     if (!o.entity->callsign.empty()) line_ += ",CallSign=" + AcmiEscape(o.entity->callsign);
     line_ += ",Coalition=Enemies,Color=Red";
   } else {
-    const Looks looks = AircraftLooks(o.entity->type);
-    line_ += std::string(",Type=") + looks.type + ",Name=" + AcmiEscape(looks.name);
+    const Looks looks = LooksOf(*o.entity);
+    line_ += ",Type=" + AcmiEscape(looks.type) + ",Name=" + AcmiEscape(looks.name);
     if (!o.entity->callsign.empty())
       line_ += ",Pilot=" + AcmiEscape(o.entity->callsign) + ",CallSign=" + AcmiEscape(o.entity->callsign);
     line_ += ",Coalition=Allies,Color=Blue";
+  }
+  // Which of its effectors Tacview shows as a ratio property.
+  for (int r = 0; r < kRatioCount; ++r) {
+    o.ratio_effector[r] = -1;
+    if (o.entity == nullptr) continue;
+    const auto& names = o.entity->effectors;
+    for (std::size_t i = 0; i < names.size() && i < db::kMaxEffectors; ++i)
+      if (names[i] == kRatioEffectors[r].effector) o.ratio_effector[r] = static_cast<int>(i);
   }
   o.introduced = true;
   ++introduced_;
@@ -245,30 +244,37 @@ void AcmiEncoder::Sample(const db::SampleRecord& s) {
 
   if (o.entity != nullptr && o.entity->kind == "aircraft") {
     const bool has_air = std::isfinite(s.mach) && std::isfinite(s.airspeed_mps);
-    const double values[kPropertyCount] = {
-        s.alpha_rad * kDegreesPerRadian,
-        has_air ? CalibratedAirspeed(s.mach, s.altitude_m) : std::nan(""),
-        s.airspeed_mps,
-        s.mach,
-        s.throttle,
-        // Stevens and Lewis's engine: power 50-100 % is the afterburner's range.
-        std::isfinite(s.power_percent) ? std::clamp((s.power_percent - 50.0) / 50.0, 0.0, 1.0) : std::nan(""),
-        s.nz_g};
-    static constexpr const char* kNames[kPropertyCount] = {"AOA", "IAS", "TAS", "Mach", "Throttle", "Afterburner",
-                                                           "VerticalGForce"};
-    static constexpr int kDecimalsOf[kPropertyCount] = {Decimals::kAngle, Decimals::kSpeed, Decimals::kSpeed,
-                                                        Decimals::kRatio, Decimals::kRatio, Decimals::kRatio,
-                                                        Decimals::kG};
+    double values[kPropertyCount];
+    values[kAoa] = s.alpha_rad * kDegreesPerRadian;
+    values[kIas] = has_air ? CalibratedAirspeed(s.mach, s.altitude_m) : std::nan("");
+    values[kTas] = s.airspeed_mps;
+    values[kMach] = s.mach;
+    values[kThrottle] = s.throttle;
+    for (int r = 0; r < kRatioCount; ++r)
+      values[kFirstRatio + r] = o.ratio_effector[r] < 0 ? std::nan("") : s.effectors[static_cast<std::size_t>(o.ratio_effector[r])];
+    values[kVerticalG] = s.nz_g;
+    const auto name = [](int p) -> std::string_view {
+      static constexpr std::string_view kFixed[] = {"AOA", "IAS", "TAS", "Mach", "Throttle"};
+      if (p < kFirstRatio) return kFixed[p];
+      if (p < kVerticalG) return kRatioEffectors[p - kFirstRatio].property;
+      return "VerticalGForce";
+    };
+    const auto decimals = [](int p) {
+      static constexpr int kFixed[] = {Decimals::kAngle, Decimals::kSpeed, Decimals::kSpeed, Decimals::kRatio,
+                                       Decimals::kRatio};
+      if (p < kFirstRatio) return kFixed[p];
+      return p < kVerticalG ? Decimals::kRatio : Decimals::kG;
+    };
     for (int p = 0; p < kPropertyCount; ++p) {
       if (!std::isfinite(values[p])) continue;
-      const long long q = Quantise(values[p], kDecimalsOf[p]);
+      const long long q = Quantise(values[p], decimals(p));
       if (o.property_written[p] && q == o.property[p]) continue;
       o.property[p] = q;
       o.property_written[p] = true;
       line_ += ',';
-      line_ += kNames[p];
+      line_ += name(p);
       line_ += '=';
-      AppendFixed(line_, q, kDecimalsOf[p]);
+      AppendFixed(line_, q, decimals(p));
       changed = true;
     }
   }

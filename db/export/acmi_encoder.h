@@ -7,12 +7,14 @@
 //
 // The mapping (docs: db/README.md, "Debrief export"):
 // - object ids: the entity id in lower-case hexadecimal; object 0 is the global object;
-// - aircraft: `Air+FixedWing` (`Air+Rotorcraft` for rotorcraft), Name, Pilot and
-//   CallSign (the callsign), Coalition Allies, Color Blue; every sample T= with six
-//   components (longitude | latitude | altitude | roll | pitch | yaw, lon/lat relative
-//   to the integer ReferenceLongitude/ReferenceLatitude nearest the range origin) and
-//   AOA, IAS (calibrated), TAS, Mach, Throttle, Afterburner, VerticalGForce;
-// - targets: `Ground+...` (or an aerial target's type), Coalition Enemies, Color Red;
+// - aircraft: Type and Name as the entity's record says (its vehicle type's Tacview
+//   tags and name), Pilot and CallSign (the callsign), Coalition Allies, Color Blue;
+//   every sample T= with six components (longitude | latitude | altitude | roll |
+//   pitch | yaw, lon/lat relative to the integer ReferenceLongitude/ReferenceLatitude
+//   nearest the range origin) and AOA, IAS (calibrated), TAS, Mach, Throttle,
+//   VerticalGForce, plus Tacview's ratio properties for the effectors the type has of
+//   them (kRatioEffectors: afterburner_ratio -> Afterburner, flaps_ratio -> Flaps, ...);
+// - targets: Type and Name from the record (their mesh's), Coalition Enemies, Color Red;
 // - a hit: `0,Event=Message|target|shooter|text` (ACMI has no hit event); destroyed:
 //   `0,Event=Destroyed|target|text` then `-target`; removed: `0,Event=LeftArea|id|text`
 //   then `-id`; the session's start, pause, resume and end: `0,Event=Bookmark|text`;
@@ -23,6 +25,7 @@
 #pragma once
 
 #include <cstdint>
+#include <iterator>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -54,6 +57,18 @@ std::string AcmiObjectId(std::uint64_t id);
 // (the subsonic inverse: exact below 340 m/s calibrated, which the range never exceeds).
 double CalibratedAirspeed(double mach, double altitude_m);
 
+// Effector names that Tacview shows as one of its 0..1 properties.
+struct RatioEffector {
+  std::string_view effector;  // as a vehicle type names it
+  std::string_view property;  // Tacview's
+};
+inline constexpr RatioEffector kRatioEffectors[] = {
+    {"afterburner_ratio", "Afterburner"},
+    {"flaps_ratio", "Flaps"},
+    {"landing_gear_ratio", "LandingGear"},
+    {"airbrakes_ratio", "AirBrakes"},
+};
+
 class AcmiEncoder {
  public:
   // Decimal places of each written quantity, and so its quantisation.
@@ -82,10 +97,13 @@ class AcmiEncoder {
   std::uint64_t ObjectsIntroduced() const { return introduced_; }
 
  private:
-  // Aircraft properties written per sample, in this order.
-  enum Property { kAoa, kIas, kTas, kMach, kThrottle, kAfterburner, kVerticalG, kPropertyCount };
+  // Aircraft properties written per sample, in this order (the ratio effectors, in
+  // kRatioEffectors' order, between Throttle and VerticalGForce).
+  static constexpr int kRatioCount = static_cast<int>(std::size(kRatioEffectors));
+  enum Property { kAoa, kIas, kTas, kMach, kThrottle, kFirstRatio, kVerticalG = kFirstRatio + kRatioCount, kPropertyCount };
   struct Object {
     const db::EntityRecord* entity = nullptr;  // null: not in the entity table
+    int ratio_effector[kRatioCount] = {};      // the effector index of each ratio property, -1 if none
     bool introduced = false, removed = false;
     long long transform[6] = {};  // quantised, as last written
     long long property[kPropertyCount] = {};

@@ -165,12 +165,8 @@ std::string FileSafe(std::string text) {
   return text.empty() ? std::string("unnamed") : text;
 }
 
-std::string AircraftName(const std::string& type) {
-  if (type == "f16") return "F-16C";
-  if (type == "c172") return "C172";
-  if (type == "quadrotor" || type == "drone") return "Quadrotor";
-  return type;
-}
+// The file's type part: the record's display name, else its type's name.
+std::string AircraftName(const db::EntityRecord& e) { return e.display_name.empty() ? e.type : e.display_name; }
 
 void AppendNumber(std::string& row, double value, int decimals) {
   row += ',';
@@ -232,9 +228,9 @@ std::expected<ExportSummary, Error> ExportCsv(const db::SessionStore& store, db:
   const auto open = [&](db::EntityId id) -> AircraftFile* {
     const db::EntityRecord& e = *aircraft.at(id);
     const std::string callsign = e.callsign.empty() ? "entity " + std::to_string(id) : e.callsign;
-    std::string name = FileSafe(AircraftName(e.type) + " (" + callsign + ") [Blue].csv");
+    std::string name = FileSafe(AircraftName(e) + " (" + callsign + ") [Blue].csv");
     if (!names.insert(name).second) {  // two aircraft with one callsign: tell them apart
-      name = FileSafe(AircraftName(e.type) + " (" + callsign + " " + std::to_string(id) + ") [Blue].csv");
+      name = FileSafe(AircraftName(e) + " (" + callsign + " " + std::to_string(id) + ") [Blue].csv");
       names.insert(name);
     }
     AircraftFile& f = files[id];

@@ -4,13 +4,16 @@
 #include <sched.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 
 #include <spdlog/spdlog.h>
 
 #include "server/net/listen.h"
-#include "shared/control/stick_shaping.h"
+#include "server/net/session_messages.h"
+#include "server/range/spawn.h"
+#include "shared/control/pilot_controls.h"
 #include "shared/math/units.h"
 
 namespace sortie::server {
@@ -39,11 +42,50 @@ std::string GeneratedJoinCode() {
   return std::to_string(100000 + random() % 900000);
 }
 
-std::expected<aircraft::F16Trim, Error> TrimFor(const aircraft::F16Model& model, double airspeed_mps, double altitude_m) {
-  aircraft::F16TrimRequest request;
-  request.airspeed_mps = airspeed_mps;
-  request.altitude_m = altitude_m;
-  return aircraft::TrimF16(model, request);
+// A seed for a session's gusts the instructor left to the server (never 0, which asks).
+std::uint64_t NewWeatherSeed() {
+  std::random_device random;
+  return (static_cast<std::uint64_t>(random()) << 32) | random() | 1u;
+}
+
+// A value for an error message: "%g" ("nan", "inf", "257.222").
+std::string WeatherNumber(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+// A session's weather from the protocol's: validated and built, with a seed the server
+// picks if the request left it 0. `where` is the request's path to the Weather
+// ("CreateSession.weather", "SetWeather"); an error names the field under it with its
+// value, unit and the range allowed, e.g. "SetWeather.wind_speed_mps 257.222 m/s
+// (500 kt) is outside 0..51.4444 m/s (0..100 kt)". The wind model checks these limits
+// too; they are checked here first to name the protocol's fields and units (degrees,
+// not the model's radians).
+std::expected<range::SessionWeather, Error> WeatherOf(const v1::Weather& weather, const std::string& where) {
+  const auto bad = [&](const char* field, const std::string& what) {
+    return std::unexpected(Error{where + "." + field + " " + what});
+  };
+  const double speed = weather.wind_speed_mps(), from = weather.wind_from_deg();
+  if (!std::isfinite(speed)) return bad("wind_speed_mps", "is " + WeatherNumber(speed) + ", not a finite speed (m/s)");
+  if (speed < 0.0 || speed > environment::kMaxWindSpeedMps)
+    return bad("wind_speed_mps", WeatherNumber(speed) + " m/s (" + WeatherNumber(speed * 3600.0 / 1852.0) +
+                                     " kt) is outside 0.." + WeatherNumber(environment::kMaxWindSpeedMps) +
+                                     " m/s (0..100 kt; more is a units slip)");
+  if (!std::isfinite(from)) return bad("wind_from_deg", "is " + WeatherNumber(from) + ", not a finite direction (deg)");
+  if (from < 0.0 || from > 360.0) return bad("wind_from_deg", WeatherNumber(from) + " deg is outside 0..360 deg");
+  // An enumerator this server does not know (a newer client's): refused, not taken as none.
+  if (!v1::Turbulence_IsValid(weather.turbulence()))
+    return bad("turbulence", std::to_string(weather.turbulence()) +
+                                 " is not a Turbulence value (TURBULENCE_NONE, _LIGHT, _MODERATE or _SEVERE)");
+  auto wind = environment::WindModel::Make(WeatherFromProto(weather));
+  if (!wind) return std::unexpected(wind.error().WithContext(where));
+  return range::SessionWeather{std::move(*wind), weather.seed() != 0 ? weather.seed() : NewWeatherSeed()};
+}
+
+// The range's own origin: a session created there shares the range's terrain.
+bool SameOrigin(const geodesy::Geodetic& a, const geodesy::Geodetic& b) {
+  return a.latitude_deg == b.latitude_deg && a.longitude_deg == b.longitude_deg && a.altitude_m == b.altitude_m;
 }
 
 // What the network thread can judge of a PlaceTargets on its own: every number finite
@@ -81,13 +123,15 @@ std::optional<std::pair<v1::ErrorCode, std::string>> CheckPlaceTargets(const v1:
 }  // namespace
 
 RangeServer::RangeServer(asio::io_context& io, RangeServerOptions options, const range::RangeAssets& assets,
-                         SessionLog& log, std::uint32_t first_session_id)
+                         const environment::Terrain& range_terrain, SessionLog& log, std::uint32_t first_session_id)
     : io_(io),
       options_(std::move(options)),
-      model_(assets.F16()),
+      assets_(assets),
+      range_terrain_(range_terrain),
       acceptor_(io),
       heartbeat_timer_(io),
-      simulation_(assets, log,
+      trims_(std::make_unique<TrimWorker>([this](Inbound request) { Deliver(std::move(request)); })),
+      simulation_(assets, log, *trims_,
                   SimulationOptions{first_session_id,
                                     static_cast<std::uint64_t>(options_.reconnect_grace.count()),
                                     options_.server_version}) {}
@@ -95,6 +139,28 @@ RangeServer::RangeServer(asio::io_context& io, RangeServerOptions options, const
 RangeServer::~RangeServer() {
   stopping_ = true;
   if (simulation_thread_.joinable()) simulation_thread_.join();
+  trims_.reset();
+}
+
+void RangeServer::Deliver(Inbound request) {
+  std::lock_guard lock(inbound_mutex_);
+  inbound_.push_back(std::move(request));
+}
+
+std::expected<range::SessionWeather, Error> RangeServer::DefaultWeather() const {
+  auto wind = environment::WindModel::Make(options_.default_weather);
+  if (!wind) return std::unexpected(wind.error().WithContext("the range's default weather"));
+  return range::SessionWeather{std::move(*wind), NewWeatherSeed()};
+}
+
+range::SessionTerrain RangeServer::TerrainFor(const geodesy::Geodetic& origin) const {
+  if (SameOrigin(origin, options_.default_origin)) return {&range_terrain_, nullptr};
+  // Elsewhere: flat ground at the session's origin (the range's DEM is resampled about
+  // the range's own origin only).
+  auto flat = environment::Terrain::Flat(origin.altitude_m);
+  auto owned = std::make_unique<const environment::Terrain>(std::move(*flat));
+  const environment::Terrain* terrain = owned.get();
+  return {terrain, std::move(owned)};
 }
 
 std::expected<void, Error> RangeServer::Listen() {
@@ -112,10 +178,7 @@ void RangeServer::Start() {
 
 void RangeServer::Stop() { stopping_ = true; }
 
-void RangeServer::NotifyRecorderFailure(const std::string& message) {
-  std::lock_guard lock(inbound_mutex_);
-  inbound_.push_back({0, 0, RecorderFailure{message}});
-}
+void RangeServer::NotifyRecorderFailure(const std::string& message) { Deliver({0, 0, RecorderFailure{message}}); }
 
 TickStats RangeServer::TickStatsCopy() const {
   std::lock_guard lock(stats_mutex_);
@@ -280,20 +343,37 @@ void RangeServer::OnFrame(Connection& c, std::string_view payload) {
           config.spawn_altitude_m > 15000.0)
         return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT,
                           "CreateSession.spawn_altitude_m must be 300 m above the range origin and below 15000 m");
-      auto trim = TrimFor(model_, config.spawn_airspeed_mps, config.spawn_altitude_m);
-      if (!trim) return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT, "spawn: " + trim.error().message);
+      config.spawn_in_air = r.spawn_in_air();
+      config.control_mode =
+          r.control_mode() == v1::CONTROL_MODE_ASSISTED ? control::ControlMode::kAssisted : control::ControlMode::kNormal;
       request.origin = std::move(*origin);
-      request.spawn_trim = *trim;
-      return Forward(c, rid, std::move(request));
+      // The session's ground, its weather and every type's spawn trim, on the trim
+      // worker; it forwards the request when they are ready.
+      trims_->Post([this, request = std::make_shared<CreateSessionRequest>(std::move(request)), id = c.Id(), rid,
+                    weather = r.has_weather() ? std::optional<v1::Weather>(r.weather()) : std::nullopt]() mutable -> Inbound {
+        auto built = weather ? WeatherOf(*weather, "CreateSession.weather") : DefaultWeather();
+        if (!built) return Inbound{id, rid, Refused{v1::ERROR_CODE_INVALID_ARGUMENT, built.error().message}};
+        request->weather = std::move(*built);
+        request->terrain = TerrainFor(request->config.origin);
+        request->spawn = range::PlanSpawn(assets_.Vehicles(), range::SpawnRequestFor(request->config),
+                                          *request->terrain.terrain, request->weather.wind);
+        return Inbound{id, rid, std::move(*request)};
+      });
+      return;
     }
     case v1::ClientMessage::kJoinSession: {
       const v1::JoinSession& r = m.join_session();
-      if (c.role == v1::ROLE_TRAINEE) {
-        if (r.aircraft_type() != v1::AIRCRAFT_TYPE_F16 && r.aircraft_type() != v1::AIRCRAFT_TYPE_UNSPECIFIED)
+      // A trainee's type: the range's default, or one it has registered.
+      vehicle::VehicleTypeIndex type = 0;
+      if (c.role == v1::ROLE_TRAINEE && r.aircraft_type() != v1::AIRCRAFT_TYPE_UNSPECIFIED) {
+        const auto found = vehicle::FindVehicleByWireType(r.aircraft_type());
+        if (!found)
           return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT,
-                            v1::AircraftType_Name(r.aircraft_type()) + " is not flyable yet (only AIRCRAFT_TYPE_F16)");
+                            v1::AircraftType_Name(r.aircraft_type()) + " is not flown on this range (it flies " +
+                                vehicle::VehicleNames() + ")");
+        type = *found;
       }
-      return Forward(c, rid, JoinSessionRequest{r.session_id(), r.join_code(), r.callsign(), r.station_id()});
+      return Forward(c, rid, JoinSessionRequest{r.session_id(), r.join_code(), r.callsign(), r.station_id(), type});
     }
     case v1::ClientMessage::kLeaveSession:
       return Forward(c, rid, LeaveSessionRequest{m.leave_session().session_id()});
@@ -304,9 +384,14 @@ void RangeServer::OnFrame(Connection& c, std::string_view payload) {
         return ReplyError(c, rid, v1::ERROR_CODE_NOT_IN_SESSION,
                           "no aircraft to fly: join a session first (or the aircraft was removed)");
       const v1::PilotInput& p = m.pilot_input();
-      const auto stick = control::ValidateStick({p.stick_roll(), p.stick_pitch(), p.stick_yaw(), p.throttle()});
-      if (!stick) return ReplyError(c, rid, v1::ERROR_CODE_INVALID_INPUT, Describe(stick.error()));
-      return Forward(c, rid, InputRequest{range::PilotInput{p.sequence(), *stick, p.trigger(), p.buttons()}});
+      control::PilotControls given;
+      given.stick = {p.stick_roll(), p.stick_pitch(), p.stick_yaw(), p.throttle()};
+      given.brake_left = p.brake_left();
+      given.brake_right = p.brake_right();
+      given.buttons = p.buttons();
+      const auto controls = control::ValidatePilotControls(given);
+      if (!controls) return ReplyError(c, rid, v1::ERROR_CODE_INVALID_INPUT, Describe(controls.error()));
+      return Forward(c, rid, InputRequest{range::PilotInput{p.sequence(), *controls, p.trigger()}});
     }
     case v1::ClientMessage::kInstructorCommand: {
       if (c.role != v1::ROLE_INSTRUCTOR)
@@ -314,7 +399,7 @@ void RangeServer::OnFrame(Connection& c, std::string_view payload) {
                           "instructor commands need the instructor role (this connection is " +
                               v1::Role_Name(c.role) + ")");
       const v1::InstructorCommand& command = m.instructor_command();
-      CommandRequest request{command.session_id(), command, {}};
+      CommandRequest request{command.session_id(), command};
       if (command.has_reposition()) {
         const auto& r = command.reposition();
         for (double v : {r.north_m(), r.east_m(), r.altitude_m(), r.heading_deg(), r.airspeed_mps()})
@@ -322,13 +407,21 @@ void RangeServer::OnFrame(Connection& c, std::string_view payload) {
             return ReplyError(c, rid, v1::ERROR_CODE_INVALID_INPUT, "Reposition fields must be finite");
         if (std::fabs(r.north_m()) > 500e3 || std::fabs(r.east_m()) > 500e3)
           return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT, "Reposition: more than 500 km from the origin");
-        auto trim = TrimFor(model_, r.airspeed_mps(), r.altitude_m());
-        if (!trim) return ReplyError(c, rid, v1::ERROR_CODE_INVALID_ARGUMENT, "Reposition: " + trim.error().message);
-        request.reposition_trim = *trim;
       }
       if (command.has_place_targets())
         if (auto bad = CheckPlaceTargets(command.place_targets()))
           return ReplyError(c, rid, bad->first, bad->second);
+      if (command.has_set_weather()) {
+        // The wind model (tables of gust filters) is built on the trim worker too.
+        trims_->Post([request = std::make_shared<CommandRequest>(std::move(request)), id = c.Id(), rid]() mutable {
+          auto built = WeatherOf(request->command.set_weather(), "SetWeather");
+          // Refused as it stands: the message already names the command and the field.
+          if (!built) return Inbound{id, rid, Refused{v1::ERROR_CODE_INVALID_ARGUMENT, built.error().message}};
+          request->weather = std::move(built);
+          return Inbound{id, rid, std::move(*request)};
+        });
+        return;
+      }
       return Forward(c, rid, std::move(request));
     }
     case v1::ClientMessage::kGetScores:

@@ -23,6 +23,9 @@
 #include "server/net/connection.h"
 #include "server/net/simulation.h"
 #include "server/net/tick_stats.h"
+#include "server/net/trim_worker.h"
+#include "shared/environment/terrain.h"
+#include "shared/environment/wind.h"
 
 namespace sortie::server {
 
@@ -39,15 +42,19 @@ struct RangeServerOptions {
   // it, so a busy machine wakes it on time; without the privilege it runs as usual.
   bool realtime_priority = true;
   geodesy::Geodetic default_origin{22.99, 120.21, 10.0};
+  // The weather of a session created without one (validated).
+  environment::WeatherConfig default_weather;
   std::string server_version = "sortie 0.1.0";
 };
 
 class RangeServer : public Connection::Handler {
  public:
-  // `assets` and `log` must outlive the server. `first_session_id` is above every
-  // session id already stored.
+  // `assets`, `range_terrain` and `log` must outlive the server. `range_terrain` is the
+  // ground at the range's origin (options.default_origin): sessions created there fly
+  // over it; a session created at another origin gets flat ground of its own.
+  // `first_session_id` is above every session id already stored.
   RangeServer(boost::asio::io_context& io, RangeServerOptions options, const range::RangeAssets& assets,
-              SessionLog& log, std::uint32_t first_session_id);
+              const environment::Terrain& range_terrain, SessionLog& log, std::uint32_t first_session_id);
   ~RangeServer() override;
 
   std::expected<void, Error> Listen();
@@ -75,10 +82,17 @@ class RangeServer : public Connection::Handler {
   void ReplyError(Connection& connection, std::uint32_t request_id, v1::ErrorCode code, const std::string& message);
   void Apply(Outbound outbound);
   void SimulationLoop();
+  // Any thread: a request for the simulation thread's next tick.
+  void Deliver(Inbound request);
+  // A session's weather when its creation gives none: the range's default, a new seed.
+  std::expected<range::SessionWeather, Error> DefaultWeather() const;
+  // The ground a new session at `origin` flies over.
+  range::SessionTerrain TerrainFor(const geodesy::Geodetic& origin) const;
 
   boost::asio::io_context& io_;
   RangeServerOptions options_;
-  const aircraft::F16Model& model_;
+  const range::RangeAssets& assets_;
+  const environment::Terrain& range_terrain_;
   boost::asio::ip::tcp::acceptor acceptor_;
   boost::asio::steady_timer heartbeat_timer_;
   std::uint16_t port_ = 0;
@@ -94,6 +108,9 @@ class RangeServer : public Connection::Handler {
   std::mutex inbound_mutex_;
   std::vector<Inbound> inbound_;
 
+  // Trims (network and simulation threads post to it). Made before the simulation, which
+  // holds it; stopped first in the destructor, since its jobs read the sessions.
+  std::unique_ptr<TrimWorker> trims_;
   // Simulation thread only (and the stats copies under stats_mutex_).
   Simulation simulation_;
   std::thread simulation_thread_;

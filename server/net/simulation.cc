@@ -5,70 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <random>
 
-#include "shared/dynamics/flight_path.h"
-#include "shared/math/rotation.h"
+#include "server/net/session_messages.h"
+#include "server/net/session_records.h"
 #include "shared/math/units.h"
-#include "shared/wire/entity_codec.h"
-#include "shared/wire/framing.h"
 
 namespace sortie::server {
 namespace {
-
-Frame Encode(const v1::ServerMessage& message) { return std::make_shared<const std::string>(wire::EncodeFrame(message)); }
-
-v1::SessionState ToProto(range::SessionState s) {
-  switch (s) {
-    case range::SessionState::kCreated: return v1::SESSION_STATE_CREATED;
-    case range::SessionState::kRunning: return v1::SESSION_STATE_RUNNING;
-    case range::SessionState::kPaused: return v1::SESSION_STATE_PAUSED;
-    case range::SessionState::kEnded: return v1::SESSION_STATE_ENDED;
-  }
-  return v1::SESSION_STATE_UNSPECIFIED;
-}
-
-db::SessionState ToRecord(range::SessionState s) {
-  switch (s) {
-    case range::SessionState::kCreated: return db::SessionState::kCreated;
-    case range::SessionState::kRunning: return db::SessionState::kRunning;
-    case range::SessionState::kPaused: return db::SessionState::kPaused;
-    case range::SessionState::kEnded: return db::SessionState::kEnded;
-  }
-  return db::SessionState::kCreated;
-}
-
-v1::EventType ToProto(range::EventType t) {
-  // The two enums list the same events in the same order, offset by the proto's
-  // UNSPECIFIED = 0.
-  return static_cast<v1::EventType>(static_cast<int>(t) + 1);
-}
-
-void PutVector(const math::Vec3& v, double step, google::protobuf::RepeatedField<std::int32_t>* out) {
-  for (int i = 0; i < 3; ++i) out->Add(static_cast<std::int32_t>(std::clamp(std::round(v[i] / step), -2e9, 2e9)));
-}
-
-std::optional<db::Xyz> ToRecord(const std::optional<math::Vec3>& v) {
-  if (!v) return std::nullopt;
-  return db::Xyz{v->x(), v->y(), v->z()};
-}
-
-void FillEntityInfo(const range::Aircraft& a, v1::EntityInfo* e) {
-  e->set_entity_id(a.id);
-  e->set_kind(v1::ENTITY_KIND_AIRCRAFT);
-  e->set_aircraft_type(v1::AIRCRAFT_TYPE_F16);
-  e->set_callsign(a.callsign);
-  e->set_mesh("f16");
-}
-
-void FillEntityInfo(const range::Target& t, v1::EntityInfo* e) {
-  e->set_entity_id(t.id);
-  e->set_kind(v1::ENTITY_KIND_TARGET);
-  e->set_callsign(t.label);
-  e->set_mesh(t.mesh_name);
-  e->set_max_health(t.max_health);
-}
 
 const char* RoleName(v1::Role role) {
   switch (role) {
@@ -81,10 +25,10 @@ const char* RoleName(v1::Role role) {
 
 }  // namespace
 
-Simulation::Simulation(const range::RangeAssets& assets, SessionLog& log, SimulationOptions options)
+Simulation::Simulation(const range::RangeAssets& assets, SessionLog& log, TrimWorker& trims, SimulationOptions options)
     : assets_(assets),
-      model_(assets.F16()),
       log_(log),
+      trims_(trims),
       options_(std::move(options)),
       next_session_id_(options_.first_session_id) {}
 
@@ -108,7 +52,7 @@ Outbound Simulation::TakeOutbound() {
 
 void Simulation::Reply(ConnectionId to, std::uint32_t request_id, v1::ServerMessage message, bool close_after) {
   message.set_request_id(request_id);
-  outbound_.replies.push_back({to, Encode(message), close_after});
+  outbound_.replies.push_back({to, EncodeFrame(message), close_after});
 }
 
 void Simulation::ReplyError(ConnectionId to, std::uint32_t request_id, v1::ErrorCode code, const std::string& text) {
@@ -125,30 +69,6 @@ std::string Simulation::NewToken() {
   std::snprintf(text, sizeof text, "%016llx%016llx", static_cast<unsigned long long>(random()),
                 static_cast<unsigned long long>(random() ^ ++token_counter_));
   return text;
-}
-
-v1::SessionInfo Simulation::Info(const range::RangeSession& s, bool with_join_code) const {
-  v1::SessionInfo info;
-  const range::SessionConfig& c = s.Config();
-  info.set_session_id(s.Id());
-  info.set_name(c.name);
-  info.set_state(ToProto(s.State()));
-  info.mutable_range_origin()->set_latitude_deg(c.origin.latitude_deg);
-  info.mutable_range_origin()->set_longitude_deg(c.origin.longitude_deg);
-  info.mutable_range_origin()->set_altitude_m(c.origin.altitude_m);
-  if (with_join_code) info.set_join_code(c.join_code);
-  info.set_snapshot_rate_hz(c.snapshot_rate_hz);
-  info.set_sample_rate_hz(c.sample_rate_hz);
-  info.set_crash_policy(c.crash_policy == range::CrashPolicy::kRemove ? v1::CRASH_POLICY_REMOVE
-                                                                       : v1::CRASH_POLICY_RESPAWN);
-  info.set_tick(s.GetWorld().CurrentTick());
-  for (const range::Aircraft& a : s.GetWorld().AircraftList()) {
-    v1::EntityInfo* e = info.add_entities();
-    FillEntityInfo(a, e);
-    e->set_max_health(range::kDefaultAircraftHealth);
-  }
-  for (const range::Target& t : s.GetWorld().Targets()) FillEntityInfo(t, info.add_entities());
-  return info;
 }
 
 void Simulation::Handle(Inbound request) {
@@ -173,8 +93,12 @@ void Simulation::Handle(Inbound request) {
           OnResume(from, id, body);
         } else if constexpr (std::is_same_v<T, CommandRequest>) {
           OnCommand(from, id, body);
+        } else if constexpr (std::is_same_v<T, RepositionTrimmed>) {
+          OnRepositionTrimmed(from, id, body);
         } else if constexpr (std::is_same_v<T, ScoresRequest>) {
           OnScores(from, id, body);
+        } else if constexpr (std::is_same_v<T, Refused>) {
+          ReplyError(from, id, body.code, body.message);
         } else if constexpr (std::is_same_v<T, RecorderFailure>) {
           OnRecorderFailure(body);
         }
@@ -187,20 +111,12 @@ void Simulation::OnCreate(ConnectionId from, std::uint32_t request_id, CreateSes
   if (client == clients_.end() || client->second.role != v1::ROLE_INSTRUCTOR)
     return ReplyError(from, request_id, v1::ERROR_CODE_PERMISSION_DENIED, "only an instructor may create a session");
   const range::SessionId sid = next_session_id_++;
-  auto session = std::make_unique<range::RangeSession>(sid, request.config, *request.origin, assets_, request.spawn_trim);
-  db::SessionRecord record;
-  record.id = sid;
-  record.name = request.config.name;
-  record.created_utc = db::UtcNow();
-  record.origin_latitude_deg = request.config.origin.latitude_deg;
-  record.origin_longitude_deg = request.config.origin.longitude_deg;
-  record.origin_altitude_m = request.config.origin.altitude_m;
-  record.snapshot_rate_hz = request.config.snapshot_rate_hz;
-  record.sample_rate_hz = request.config.sample_rate_hz;
-  record.crash_policy = request.config.crash_policy == range::CrashPolicy::kRemove ? "remove" : "respawn";
-  log_.SessionCreated(record);
+  auto session = std::make_unique<range::RangeSession>(sid, request.config, *request.origin, assets_,
+                                                       std::move(request.terrain), std::move(request.spawn),
+                                                       std::move(request.weather));
+  log_.SessionCreated(SessionRecordOf(*session, db::UtcNow()));
   v1::ServerMessage reply;
-  *reply.mutable_session_info() = Info(*session, /*with_join_code=*/true);
+  *reply.mutable_session_info() = DescribeSession(*session, /*with_join_code=*/true);
   sessions_.emplace(sid, std::move(session));
   summaries_dirty_ = true;
   Reply(from, request_id, std::move(reply));
@@ -228,7 +144,7 @@ void Simulation::OnJoin(ConnectionId from, std::uint32_t request_id, const JoinS
   if (own && own->callsign == request.callsign) {
     // Joining again under its own callsign: it is already there; answer as before.
     v1::ServerMessage reply;
-    *reply.mutable_joined()->mutable_session() = Info(session, false);
+    *reply.mutable_joined()->mutable_session() = DescribeSession(session, false);
     reply.mutable_joined()->set_entity_id(client.entity);
     reply.mutable_joined()->set_resume_token(client.resume_token);
     return Reply(from, request_id, std::move(reply));
@@ -239,10 +155,10 @@ void Simulation::OnJoin(ConnectionId from, std::uint32_t request_id, const JoinS
         return ReplyError(from, request_id, v1::ERROR_CODE_DUPLICATE_CALLSIGN,
                           "callsign '" + request.callsign + "' is taken in session " + std::to_string(request.session));
     if (client.session != 0) Detach(from, client, /*orphan=*/false);
-    auto added = session.GetWorld().AddAircraft(request.callsign);
+    auto added = session.GetWorld().AddAircraft(request.callsign, request.type);
     if (!added) return ReplyError(from, request_id, v1::ERROR_CODE_INVALID_ARGUMENT, added.error().message);
     entity = *added;
-    log_.EntityAdded({session.Id(), entity, "aircraft", "f16", request.callsign, session.GetWorld().CurrentTick(), 0});
+    log_.EntityAdded(AircraftRecordOf(session, *session.GetWorld().Find(entity)));
   } else if (client.session != 0) {
     Detach(from, client, /*orphan=*/false);
   }
@@ -250,10 +166,11 @@ void Simulation::OnJoin(ConnectionId from, std::uint32_t request_id, const JoinS
   client.entity = entity;
   client.resume_token = entity != 0 ? NewToken() : std::string();
   log_.ParticipantJoined({session.Id(), client.name, RoleName(client.role), request.callsign, entity,
-                          entity != 0 ? "f16" : "", db::UtcNow(), session.GetWorld().CurrentTick()});
+                          entity != 0 ? std::string(vehicle::InfoOf(request.type).name) : std::string(), db::UtcNow(),
+                          session.GetWorld().CurrentTick()});
   v1::ServerMessage reply;
   v1::Joined* joined = reply.mutable_joined();
-  *joined->mutable_session() = Info(session, client.role == v1::ROLE_INSTRUCTOR);
+  *joined->mutable_session() = DescribeSession(session, client.role == v1::ROLE_INSTRUCTOR);
   joined->set_entity_id(entity);
   joined->set_resume_token(client.resume_token);
   Reply(from, request_id, std::move(reply));
@@ -331,7 +248,7 @@ void Simulation::OnResume(ConnectionId from, std::uint32_t request_id, const Res
   client.resume_token = request.resume_token;
   s->second->GetWorld().AddEvent(range::EventType::kReconnected, orphan.entity, client.name + " reconnected");
   v1::ServerMessage reply;
-  *reply.mutable_joined()->mutable_session() = Info(*s->second, false);
+  *reply.mutable_joined()->mutable_session() = DescribeSession(*s->second, false);
   reply.mutable_joined()->set_entity_id(orphan.entity);
   reply.mutable_joined()->set_resume_token(client.resume_token);
   Reply(from, request_id, std::move(reply));
@@ -381,13 +298,9 @@ void Simulation::OnCommand(ConnectionId from, std::uint32_t request_id, const Co
       if (!world.SetFrozen(command.freeze().entity_id(), command.freeze().frozen()))
         return unknown_entity(command.freeze().entity_id());
       break;
-    case v1::InstructorCommand::kReposition: {
-      const auto& r = command.reposition();
-      if (!world.Reposition(r.entity_id(), request.reposition_trim, math::Vec3(r.north_m(), r.east_m(), -r.altitude_m()),
-                            units::DegToRad(r.heading_deg())))
-        return unknown_entity(r.entity_id());
-      break;
-    }
+    case v1::InstructorCommand::kReposition:
+      // Trimmed on the worker; acknowledged when the trim comes back and is applied.
+      return PostReposition(from, request_id, session, command.reposition());
     case v1::InstructorCommand::kRemove:
       if (!world.RemoveAircraft(command.remove().entity_id(), "removed by the instructor"))
         return unknown_entity(command.remove().entity_id());
@@ -415,11 +328,62 @@ void Simulation::OnCommand(ConnectionId from, std::uint32_t request_id, const Co
                               std::to_string(session.Id()));
       log_.EntityRemoved(session.Id(), command.remove_target().entity_id(), world.CurrentTick());
       break;
+    case v1::InstructorCommand::kSetWeather:
+      if (!request.weather || !*request.weather)
+        return ReplyError(from, request_id, v1::ERROR_CODE_INVALID_ARGUMENT,
+                          "SetWeather: " + (request.weather ? request.weather->error().message : "no wind model"));
+      if (!session.Accepting())
+        return ReplyError(from, request_id, v1::ERROR_CODE_SESSION_CLOSED,
+                          "session " + std::to_string(session.Id()) + " has ended");
+      world.SetWeather(**request.weather);
+      break;
     case v1::InstructorCommand::COMMAND_NOT_SET:
       return ReplyError(from, request_id, v1::ERROR_CODE_INVALID_ARGUMENT, "instructor command without a command");
   }
   v1::ServerMessage reply;
   reply.mutable_ack()->set_session_id(session.Id());
+  reply.mutable_ack()->set_tick(world.CurrentTick());
+  Reply(from, request_id, std::move(reply));
+}
+
+void Simulation::PostReposition(ConnectionId from, std::uint32_t request_id, const range::RangeSession& session,
+                                const v1::InstructorCommand::Reposition& r) {
+  const range::Aircraft* a = session.GetWorld().Find(r.entity_id());
+  if (a == nullptr)
+    return ReplyError(from, request_id, v1::ERROR_CODE_UNKNOWN_ENTITY,
+                      "no aircraft " + std::to_string(r.entity_id()) + " in session " + std::to_string(session.Id()));
+  vehicle::TrimRequest trim;
+  trim.kind = vehicle::TrimRequest::Kind::kAir;
+  trim.airspeed_mps = r.airspeed_mps();
+  trim.altitude_m = r.altitude_m();
+  trim.north_m = r.north_m();
+  trim.east_m = r.east_m();
+  trim.heading_rad = units::DegToRad(r.heading_deg());
+  // Trimmed in the steady wind there, so it flies on steady.
+  trim.wind_ned_mps = session.GetWorld().Weather().wind.SteadyWindNed(
+      r.altitude_m() - session.Terrain().HeightAt(r.north_m(), r.east_m()));
+  // Sessions are never erased, so the terrain outlives the job; the assets outlive the
+  // worker.
+  trims_.Post([from, request_id, trim, type = a->type, entity = a->id, id = session.Id(), &assets = assets_,
+               &terrain = session.Terrain()] {
+    return Inbound{from, request_id, RepositionTrimmed{id, entity, vehicle::TrimAny(assets.Vehicles(), type, trim, terrain)}};
+  });
+}
+
+void Simulation::OnRepositionTrimmed(ConnectionId from, std::uint32_t request_id, const RepositionTrimmed& done) {
+  const auto s = sessions_.find(done.session);
+  if (s == sessions_.end()) return;
+  if (!done.trim)
+    return ReplyError(from, request_id, v1::ERROR_CODE_INVALID_ARGUMENT, "Reposition: " + done.trim.error().message);
+  range::World& world = s->second->GetWorld();
+  if (!world.Find(done.entity))
+    return ReplyError(from, request_id, v1::ERROR_CODE_UNKNOWN_ENTITY,
+                      "aircraft " + std::to_string(done.entity) + " left session " + std::to_string(done.session) +
+                          " before its reposition was trimmed");
+  if (auto placed = world.Reposition(done.entity, *done.trim); !placed)
+    return ReplyError(from, request_id, v1::ERROR_CODE_INVALID_ARGUMENT, "Reposition: " + placed.error().message);
+  v1::ServerMessage reply;
+  reply.mutable_ack()->set_session_id(done.session);
   reply.mutable_ack()->set_tick(world.CurrentTick());
   Reply(from, request_id, std::move(reply));
 }
@@ -457,8 +421,7 @@ void Simulation::OnPlaceTargets(ConnectionId from, std::uint32_t request_id, ran
   reply.mutable_ack()->set_tick(world.CurrentTick());
   for (range::EntityId id : *placed) {
     reply.mutable_ack()->add_entity_ids(id);
-    const range::Target& t = *world.FindTarget(id);
-    log_.EntityAdded({session.Id(), id, "target", t.mesh_name, t.label, world.CurrentTick(), 0});
+    log_.EntityAdded(TargetRecordOf(session, *world.FindTarget(id)));
   }
   Reply(from, request_id, std::move(reply));
 }
@@ -495,20 +458,7 @@ void Simulation::OnScores(ConnectionId from, std::uint32_t request_id, const Sco
 }
 
 void Simulation::RecordScores(const range::RangeSession& session) {
-  std::vector<db::ScoreRecord> records;
-  for (const range::ShooterScore& score : session.GetWorld().Scores().All()) {
-    db::ScoreRecord r;
-    r.session_id = session.Id();
-    r.entity_id = score.entity;
-    r.callsign = score.callsign;
-    r.rounds_fired = score.rounds_fired;
-    r.hits = score.hits;
-    r.targets_destroyed = score.targets_destroyed;
-    r.first_round_tick = score.first_round_tick;
-    for (const range::Kill& k : score.kills) r.kills.push_back({k.target, k.tick});
-    records.push_back(std::move(r));
-  }
-  log_.ScoresFinal(session.Id(), std::move(records));
+  log_.ScoresFinal(session.Id(), ScoreRecordsOf(session));
 }
 
 void Simulation::OnClosed(ConnectionId from) {
@@ -556,144 +506,38 @@ void Simulation::Tick(std::uint64_t loop_tick) {
 void Simulation::PublishEvents(range::RangeSession& session) {
   std::vector<range::Event> events = session.GetWorld().TakeEvents();
   if (events.empty()) return;
-  v1::ServerMessage all, instructors;
-  all.mutable_events()->set_session_id(session.Id());
-  instructors.mutable_events()->set_session_id(session.Id());
+  EventMessages messages = EncodeEvents(session, events);
   std::vector<db::EventRecord> records;
   records.reserve(events.size());
   for (range::Event& e : events) {
-    // Recorder failures concern whoever runs the session, not the trainees.
-    v1::ServerMessage& target = e.type == range::EventType::kRecorderError ? instructors : all;
-    v1::Event* out = target.mutable_events()->add_events();
-    out->set_tick(e.tick);
-    out->set_type(ToProto(e.type));
-    out->set_entity_id(e.entity);
-    out->set_text(e.text);
-    out->set_other_entity_id(e.other);
-    out->set_round_id(e.round);
-    if (e.position_ned_m) PutVector(*e.position_ned_m, wire::kPositionStepM, out->mutable_position_cm());
-    if (e.velocity_ned_mps) PutVector(*e.velocity_ned_mps, wire::kVelocityStepMps, out->mutable_velocity_cm_s());
-    if (e.point_local_m) PutVector(*e.point_local_m, 0.001, out->mutable_local_position_mm());
-    if (e.type == range::EventType::kTargetPlaced)
-      if (const range::Target* t = session.GetWorld().FindTarget(e.entity)) FillEntityInfo(*t, out->mutable_entity_info());
-    db::EventRecord record{session.Id(), e.tick, range::ToString(e.type), e.entity, std::move(e.text)};
-    record.other_entity_id = e.other;
-    record.round_id = e.round;
-    record.position_ned_m = ToRecord(e.position_ned_m);
-    record.velocity_ned_mps = ToRecord(e.velocity_ned_mps);
-    record.point_local_m = ToRecord(e.point_local_m);
-    records.push_back(std::move(record));
     if (e.type == range::EventType::kRemoved || e.type == range::EventType::kJoined ||
         e.type == range::EventType::kTargetPlaced)
       summaries_dirty_ = true;
     // A destroyed target has left the world: its record closes.
     if (e.type == range::EventType::kDestroyed && !session.GetWorld().Find(e.entity))
       log_.EntityRemoved(session.Id(), e.entity, e.tick);
+    records.push_back(EventRecordOf(session.Id(), std::move(e)));
   }
   stats_.events += events.size();
-  if (all.events().events_size() > 0) {
-    Frame frame = Encode(all);
+  if (messages.all.events().events_size() > 0) {
+    Frame frame = EncodeFrame(messages.all);
     stats_.event_bytes += frame->size();
     outbound_.broadcasts.push_back({session.Id(), std::move(frame), false, false});
   }
-  if (instructors.events().events_size() > 0)
-    outbound_.broadcasts.push_back({session.Id(), Encode(instructors), false, true});
+  if (messages.instructors.events().events_size() > 0)
+    outbound_.broadcasts.push_back({session.Id(), EncodeFrame(messages.instructors), false, true});
   log_.Record({}, std::move(records));
 }
 
 void Simulation::PublishSnapshot(range::RangeSession& session) {
-  const range::World& world = session.GetWorld();
-  v1::Snapshot* snapshot = scratch_.mutable_snapshot();
-  snapshot->set_session_id(session.Id());
-  snapshot->set_tick(world.CurrentTick());
-  snapshot->set_state(ToProto(session.State()));
-  // Reuse the entity messages of the last encoding: Clear() keeps their memory.
-  auto* entities = snapshot->mutable_entities();
-  const auto& aircraft = world.AircraftList();
-  const auto& targets = world.Targets();
-  const int count = static_cast<int>(aircraft.size() + targets.size());
-  while (entities->size() > count) entities->RemoveLast();
-  int i = 0;
-  const auto next = [&]() { return i < entities->size() ? entities->Mutable(i++) : (++i, entities->Add()); };
-  for (const range::Aircraft& a : aircraft) wire::EncodeEntity(world.Sample(a), *next());
-  for (const range::Target& t : targets) wire::EncodeEntity(world.Sample(t), *next());
-  Frame frame = Encode(scratch_);
+  Frame frame = snapshots_.Encode(session);
   ++stats_.snapshots_published;
   stats_.snapshot_bytes += frame->size();
   outbound_.broadcasts.push_back({session.Id(), std::move(frame), true, false});
 }
 
-namespace {
-
-// The part of a sample every entity has: where it is (range and geodetic), its attitude
-// and its velocity over the ground.
-db::SampleRecord PoseSample(const range::RangeSession& session, std::uint32_t entity, const math::Vec3& position_ned_m,
-                            const math::Quat& q_ned_from_body, const math::Vec3& velocity_ned_mps) {
-  db::SampleRecord r;
-  r.session_id = session.Id();
-  r.entity_id = entity;
-  r.tick = session.GetWorld().CurrentTick();
-  r.north_m = position_ned_m.x();
-  r.east_m = position_ned_m.y();
-  r.down_m = position_ned_m.z();
-  const geodesy::Geodetic g = session.Origin().GeodeticFromRange(position_ned_m);
-  r.latitude_deg = g.latitude_deg;
-  r.longitude_deg = g.longitude_deg;
-  r.altitude_m = g.altitude_m;
-  r.qw = q_ned_from_body.w();
-  r.qx = q_ned_from_body.x();
-  r.qy = q_ned_from_body.y();
-  r.qz = q_ned_from_body.z();
-  const math::EulerZyx euler = math::EulerFromQuat(q_ned_from_body);
-  r.roll_rad = euler.roll_rad;
-  r.pitch_rad = euler.pitch_rad;
-  r.yaw_rad = euler.yaw_rad;
-  r.v_north_mps = velocity_ned_mps.x();
-  r.v_east_mps = velocity_ned_mps.y();
-  r.v_down_mps = velocity_ned_mps.z();
-  return r;
-}
-
-}  // namespace
-
 void Simulation::RecordSamples(range::RangeSession& session) {
-  const range::World& world = session.GetWorld();
-  std::vector<db::SampleRecord> samples;
-  samples.reserve(world.AircraftList().size() + world.Targets().size());
-  for (const range::Aircraft& a : world.AircraftList()) {
-    const aircraft::F16State& s = a.state;
-    db::SampleRecord r = PoseSample(session, a.id, s.body.position_ned_m, s.body.q_ned_from_body,
-                                    s.body.q_ned_from_body * s.body.velocity_body_mps);
-    const dynamics::AirAngles air = dynamics::AirAnglesOf(s.body.velocity_body_mps);
-    r.airspeed_mps = air.airspeed_mps;
-    r.alpha_rad = air.alpha_rad;
-    r.beta_rad = air.beta_rad;
-    const wire::EntitySample sample = world.Sample(a);
-    r.mach = air.airspeed_mps / atmosphere::Tp1538AirData(model_.data.atmosphere, air.airspeed_mps, r.altitude_m).speed_of_sound_mps;
-    r.p_radps = s.body.omega_body_radps.x();
-    r.q_radps = s.body.omega_body_radps.y();
-    r.r_radps = s.body.omega_body_radps.z();
-    r.elevator_rad = s.surface_rad.x();
-    r.aileron_rad = s.surface_rad.y();
-    r.rudder_rad = s.surface_rad.z();
-    r.throttle = a.held_throttle;
-    r.power_percent = s.power_percent;
-    r.nz_g = -sample.specific_force_body_mps2.z() / model_.gravity_mps2;
-    r.health = a.health;
-    r.flags = sample.flags;
-    samples.push_back(r);
-  }
-  // Targets: where they are (moving ones move) and their health; no air data.
-  constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
-  for (const range::Target& t : world.Targets()) {
-    const wire::EntitySample sample = world.Sample(t);
-    db::SampleRecord r = PoseSample(session, t.id, sample.position_ned_m, sample.q_ned_from_body, sample.velocity_ned_mps);
-    for (double* v : {&r.airspeed_mps, &r.alpha_rad, &r.beta_rad, &r.mach, &r.p_radps, &r.q_radps, &r.r_radps,
-                      &r.elevator_rad, &r.aileron_rad, &r.rudder_rad, &r.throttle, &r.power_percent, &r.nz_g})
-      *v = kNone;
-    r.health = t.health;
-    samples.push_back(r);
-  }
+  std::vector<db::SampleRecord> samples = SampleRecordsOf(session);
   stats_.samples_recorded += samples.size();
   log_.Record(std::move(samples), {});
 }

@@ -3,8 +3,9 @@
 // requests. It owns the Worlds and is called from one thread only (the simulation
 // thread): Handle() for each request drained from the inbound queue, Tick() once per
 // 1 ms loop tick, TakeOutbound() to collect what the network thread must send. It
-// never touches a socket or the disk: frames go out through Outbound, records through
-// the SessionLog.
+// never touches a socket or the disk: frames go out through Outbound (built by
+// session_messages.h), records through the SessionLog (built by session_records.h),
+// trims go to the TrimWorker.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +18,8 @@
 #include "server/net/inbound.h"
 #include "server/net/outbound.h"
 #include "server/net/session_log.h"
+#include "server/net/session_messages.h"
+#include "server/net/trim_worker.h"
 #include "server/range/session.h"
 
 namespace sortie::server {
@@ -42,8 +45,9 @@ struct SimulationStats {
 
 class Simulation {
  public:
-  // `assets` and `log` must outlive the simulation.
-  Simulation(const range::RangeAssets& assets, SessionLog& log, SimulationOptions options);
+  // `assets`, `log` and `trims` must outlive the simulation; the worker's jobs come
+  // back through the inbound queue as RepositionTrimmed requests.
+  Simulation(const range::RangeAssets& assets, SessionLog& log, TrimWorker& trims, SimulationOptions options);
 
   void Handle(Inbound request);
   // One loop tick: running sessions advance one world tick; snapshots, samples and
@@ -86,6 +90,10 @@ class Simulation {
   void OnCommand(ConnectionId from, std::uint32_t request_id, const CommandRequest& request);
   void OnPlaceTargets(ConnectionId from, std::uint32_t request_id, range::RangeSession& session,
                       const v1::InstructorCommand::PlaceTargets& command);
+  // A reposition: its trim to the worker (the ack follows in OnRepositionTrimmed).
+  void PostReposition(ConnectionId from, std::uint32_t request_id, const range::RangeSession& session,
+                      const v1::InstructorCommand::Reposition& reposition);
+  void OnRepositionTrimmed(ConnectionId from, std::uint32_t request_id, const RepositionTrimmed& done);
   void OnScores(ConnectionId from, std::uint32_t request_id, const ScoresRequest& request);
   void OnClosed(ConnectionId from);
   void OnRecorderFailure(const RecorderFailure& failure);
@@ -101,12 +109,11 @@ class Simulation {
   void PublishSummaries();
   // The session has ended: its scores go to the store.
   void RecordScores(const range::RangeSession& session);
-  v1::SessionInfo Info(const range::RangeSession& session, bool with_join_code) const;
   std::string NewToken();
 
   const range::RangeAssets& assets_;
-  const aircraft::F16Model& model_;
   SessionLog& log_;
+  TrimWorker& trims_;
   SimulationOptions options_;
   range::SessionId next_session_id_;
   std::uint64_t loop_tick_ = 0;
@@ -117,7 +124,7 @@ class Simulation {
   Outbound outbound_;
   bool summaries_dirty_ = true;
   SimulationStats stats_;
-  v1::ServerMessage scratch_;  // reused for encoding snapshots (no allocation churn)
+  SnapshotEncoder snapshots_;
 };
 
 }  // namespace sortie::server

@@ -1,6 +1,7 @@
 # sortie_range: the World and range sessions, runnable without a network.
 add_library(sortie_range STATIC
   world.cc
+  spawn.cc
   session.cc
   range_assets.cc
   target.cc
@@ -10,4 +11,6 @@ add_library(sortie_range STATIC
   weapons.cc
   round_sieve.cc
   round_sieve_avx2.cc)
-target_link_libraries(sortie_range PUBLIC sortie_core sortie_wire)
+# The World knows the core and nothing of the protocol: it uses the wire's core types
+# (shared/wire/entity_state.h, event.h), which are header-only and protobuf-free.
+target_link_libraries(sortie_range PUBLIC sortie_core)

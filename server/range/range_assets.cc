@@ -2,17 +2,47 @@
 
 #include <algorithm>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "shared/geometry/bvh.h"
 #include "shared/geometry/mesh.h"
 #include "shared/geometry/target_meshes.h"
+#include "shared/math/units.h"
 
 namespace sortie::range {
 namespace {
 
-// The built-in meshes that stand on the ground; the others fly or are towed.
-bool BuiltInOnGround(std::string_view name) { return name == "truck" || name == "tank" || name == "container"; }
+// The built-in meshes: whether they stand on the ground (the others fly or are towed),
+// and how Tacview names and tags them.
+struct BuiltInLooks {
+  std::string_view mesh;
+  bool on_ground;
+  std::string_view display_name;
+  std::string_view acmi_type;
+};
+constexpr BuiltInLooks kBuiltIn[] = {
+    {"truck", true, "Truck", "Ground+Vehicle"},
+    {"tank", true, "Tank", "Ground+Heavy+Armor+Vehicle+Tank"},
+    {"container", true, "Shipping container", "Ground+Static+Container"},
+    {"banner", false, "Towed banner", "Air+Minor+Decoy"},
+    {"drone", false, "Target drone", "Air+Light+FixedWing"},
+    {"f16", false, "F-16C", "Air+FixedWing"},
+    {"c172", false, "Cessna 172", "Air+FixedWing"},
+};
+
+const BuiltInLooks* LooksOf(std::string_view mesh) {
+  for (const BuiltInLooks& l : kBuiltIn)
+    if (l.mesh == mesh) return &l;
+  return nullptr;
+}
+
+// Two guns fire the same round if everything the weapons phase uses of it agrees.
+bool SameRound(const weapons::GunType& a, const weapons::GunType& b) {
+  return a.muzzle_velocity_mps == b.muzzle_velocity_mps && a.projectile_mass_kg == b.projectile_mass_kg &&
+         a.projectile_diameter_m == b.projectile_diameter_m && a.max_time_of_flight_s == b.max_time_of_flight_s &&
+         a.self_hit_safe_distance_m == b.self_hit_safe_distance_m;
+}
 
 constexpr std::string_view kGroundPrefix = "ground-";
 
@@ -29,14 +59,16 @@ std::expected<std::string, Error> ReadFile(const std::filesystem::path& path) {
 
 RangeAssets::~RangeAssets() = default;
 
-std::expected<void, Error> RangeAssets::Add(geometry::TriangleMesh mesh, bool on_ground) {
+std::expected<void, Error> RangeAssets::Add(geometry::TriangleMesh mesh, bool on_ground, std::string display_name,
+                                            std::string acmi_type) {
   const auto at = std::lower_bound(library_.begin(), library_.end(), mesh.Name(),
                                    [](const LibraryMesh& m, const std::string& name) { return m.name < name; });
   if (at != library_.end() && at->name == mesh.Name())
     return std::unexpected(Error{"a mesh named '" + mesh.Name() + "' is already loaded"});
   auto owned = std::make_unique<const geometry::TriangleMesh>(std::move(mesh));
   auto bvh = std::make_unique<const geometry::MeshBvh>(*owned);
-  LibraryMesh entry{owned->Name(), MakeTargetModel(*owned, *bvh), on_ground};
+  LibraryMesh entry{owned->Name(), MakeTargetModel(*owned, *bvh), on_ground, std::move(display_name),
+                    std::move(acmi_type)};
   meshes_.push_back(std::move(owned));
   bvhs_.push_back(std::move(bvh));
   library_.insert(at, std::move(entry));
@@ -44,17 +76,19 @@ std::expected<void, Error> RangeAssets::Add(geometry::TriangleMesh mesh, bool on
 }
 
 std::expected<std::unique_ptr<const RangeAssets>, Error> RangeAssets::Load(const std::filesystem::path& extra) {
-  std::unique_ptr<RangeAssets> assets(new RangeAssets());
-  auto f16 = aircraft::MakeEmbeddedF16Model({});
-  if (!f16) return std::unexpected(f16.error().WithContext("F-16 model"));
-  assets->f16_ = std::make_unique<const aircraft::F16Model>(std::move(*f16));
-  assets->f16_gun_ = weapons::F16M61A1();
-  assets->f16_ballistics_ = std::make_unique<const weapons::Ballistics>(assets->f16_gun_, assets->f16_->gravity_mps2);
+  auto vehicles = vehicle::VehicleModels::Load();
+  if (!vehicles) return std::unexpected(vehicles.error());
+  std::unique_ptr<RangeAssets> assets(new RangeAssets(std::move(*vehicles)));
 
   for (std::string_view name : geometry::TargetMeshNames()) {
     auto mesh = geometry::LoadTargetMesh(name);
     if (!mesh) return std::unexpected(mesh.error().WithContext("built-in mesh '" + std::string(name) + "'"));
-    if (auto added = assets->Add(std::move(*mesh), BuiltInOnGround(name)); !added) return std::unexpected(added.error());
+    const BuiltInLooks* looks = LooksOf(name);
+    if (auto added = assets->Add(std::move(*mesh), looks && looks->on_ground,
+                                 std::string(looks ? looks->display_name : name),
+                                 std::string(looks ? looks->acmi_type : "Ground+Static+Building"));
+        !added)
+      return std::unexpected(added.error());
   }
   if (!extra.empty()) {
     std::error_code ec;
@@ -69,13 +103,41 @@ std::expected<std::unique_ptr<const RangeAssets>, Error> RangeAssets::Load(const
       const std::string name = path.stem().string();
       auto mesh = geometry::TriangleMesh::FromObj(name, *text, path.filename().string());
       if (!mesh) return std::unexpected(mesh.error().WithContext(path.string()));
-      if (auto added = assets->Add(std::move(*mesh), name.starts_with(kGroundPrefix)); !added)
+      // A range's own mesh is named by its file and tagged by where it stands.
+      const bool on_ground = name.starts_with(kGroundPrefix);
+      if (auto added = assets->Add(std::move(*mesh), on_ground, name, on_ground ? "Ground+Static+Building" : "Air+Minor");
+          !added)
         return std::unexpected(added.error().WithContext(path.string()));
     }
   }
-  auto f16_mesh = assets->FindMesh("f16");
-  if (!f16_mesh) return std::unexpected(f16_mesh.error());
-  assets->f16_collision_ = (*f16_mesh)->model;
+  // Every type's collision mesh and gun; one round for every armed type.
+  std::optional<Error> error;
+  const weapons::GunType* round = nullptr;
+  std::string round_type;
+  vehicle::ForEachVehicle([&]<class V>() {
+    if (error) return;
+    constexpr vehicle::VehicleTypeIndex type = vehicle::kVehicleIndex<V>;
+    auto mesh = assets->FindMesh(V::kInfo.collision_mesh);
+    if (!mesh) {
+      error = mesh.error().WithContext(std::string(V::kInfo.name) + " collision mesh");
+      return;
+    }
+    assets->collision_[type] = (*mesh)->model;
+    const weapons::GunType* gun = V::Gun(assets->vehicles_.Get<V>());
+    assets->guns_[type] = gun;
+    if (gun == nullptr) return;
+    if (round == nullptr) {
+      round = gun;
+      round_type = V::kInfo.name;
+    } else if (!SameRound(*round, *gun)) {
+      error = Error{std::string(V::kInfo.name) + " fires another round than " + round_type +
+                    ": the weapons phase flies one kind"};
+    }
+  });
+  if (error) return std::unexpected(*error);
+  if (round == nullptr) return std::unexpected(Error{"no registered vehicle type carries a gun"});
+  assets->round_gun_ = *round;
+  assets->round_ballistics_ = std::make_unique<const weapons::Ballistics>(*round, units::kStandardGravityMps2);
   return std::unique_ptr<const RangeAssets>(std::move(assets));
 }
 

@@ -16,21 +16,32 @@ const char* ToString(SessionState state) {
 
 namespace {
 
-WorldConfig WorldConfigFor(const SessionConfig& config) {
+WorldConfig WorldConfigFor(const SessionConfig& config, const environment::Terrain& terrain, SessionWeather weather) {
   WorldConfig w;
-  w.ground_altitude_m = config.origin.altitude_m;
+  w.terrain = &terrain;
+  w.weather = std::move(weather);
   w.crash_policy = config.crash_policy;
+  w.control_mode = config.control_mode;
   return w;
 }
 
 }  // namespace
 
+SpawnRequest SpawnRequestFor(const SessionConfig& config) {
+  SpawnRequest r;
+  r.airspeed_mps = config.spawn_airspeed_mps;
+  r.altitude_m = config.spawn_altitude_m;
+  r.in_air = config.spawn_in_air;
+  return r;
+}
+
 RangeSession::RangeSession(SessionId id, SessionConfig config, geodesy::RangeOrigin origin,
-                           const RangeAssets& assets, const aircraft::F16Trim& spawn_trim)
+                           const RangeAssets& assets, SessionTerrain terrain, SpawnPlan spawn, SessionWeather weather)
     : id_(id),
       config_(std::move(config)),
       origin_(std::move(origin)),
-      world_(assets, WorldConfigFor(config_), spawn_trim) {
+      terrain_(std::move(terrain)),
+      world_(assets, WorldConfigFor(config_, *terrain_.terrain, std::move(weather)), std::move(spawn)) {
   world_.AddEvent(EventType::kSessionCreated, 0, "session '" + config_.name + "' created");
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "server/range/world.h"
@@ -30,19 +31,34 @@ struct SessionConfig {
   CrashPolicy crash_policy = CrashPolicy::kRespawn;
   double spawn_airspeed_mps = 160.0;
   double spawn_altitude_m = 3000.0;
+  bool spawn_in_air = false;  // types with landing gear too (else they start on the runway)
+  control::ControlMode control_mode = control::ControlMode::kNormal;
+};
+
+// The spawn request of a session's configuration.
+SpawnRequest SpawnRequestFor(const SessionConfig& config);
+
+// The ground a session flies over: the range's own terrain (owned by the server, shared
+// by every session at the range's origin), or ground of the session's own (flat at its
+// origin's altitude, for a session placed elsewhere).
+struct SessionTerrain {
+  const environment::Terrain* terrain = nullptr;  // never null in a session
+  std::unique_ptr<const environment::Terrain> owned;
 };
 
 class RangeSession {
  public:
-  // Pre: `origin` is a valid range origin (RangeOrigin::Make succeeded), `spawn_trim` a
-  // trim at the configured spawn airspeed and altitude, `model` outlives the session.
+  // Pre: `origin` is a valid range origin (RangeOrigin::Make succeeded), `spawn` planned
+  // for this configuration over the terrain; `assets` (and a terrain the session does
+  // not own) outlive the session.
   RangeSession(SessionId id, SessionConfig config, geodesy::RangeOrigin origin, const RangeAssets& assets,
-               const aircraft::F16Trim& spawn_trim);
+               SessionTerrain terrain, SpawnPlan spawn, SessionWeather weather = {});
 
   SessionId Id() const { return id_; }
   const SessionConfig& Config() const { return config_; }
   const geodesy::RangeOrigin& Origin() const { return origin_; }
   SessionState State() const { return state_; }
+  const environment::Terrain& Terrain() const { return *terrain_.terrain; }
   World& GetWorld() { return world_; }
   const World& GetWorld() const { return world_; }
 
@@ -74,6 +90,7 @@ class RangeSession {
   SessionConfig config_;
   geodesy::RangeOrigin origin_;
   SessionState state_ = SessionState::kCreated;
+  SessionTerrain terrain_;  // before the world, which points into it
   World world_;
 };
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "shared/environment/terrain.h"
 #include "shared/geometry/bvh.h"
 #include "shared/geometry/mesh.h"
 #include "shared/math/types.h"
@@ -36,10 +37,13 @@ struct TargetPath {
   bool loop = false;
 };
 
-// A pose: position (range coordinates) and yaw; targets stay level.
+// A pose: position (range coordinates), yaw, and the up direction its base stands on:
+// a ground target sits on the terrain's slope (up = the terrain's normal), anything in
+// the air stays level.
 struct TargetPose {
   math::Vec3 position_ned_m = math::Vec3::Zero();
   double heading_rad = 0.0;
+  math::Vec3 up_ned = math::Vec3(0.0, 0.0, -1.0);  // unit
 };
 
 struct Target {
@@ -58,11 +62,16 @@ struct Target {
 };
 
 // Moves a target one step of dt seconds along its path (keeping its previous pose);
-// heading follows the leg it is on.
-void AdvanceTarget(Target& target, double dt_s);
+// heading follows the leg it is on, and a ground target follows the terrain's height
+// and slope.
+void AdvanceTarget(Target& target, double dt_s, const environment::Terrain& terrain);
 
-// R_ned_from_target for a level target with the given heading.
-math::Mat3 TargetRotation(double heading_rad);
+// Puts a ground target's base on the terrain at its north and east: height and slope.
+void SettleOnTerrain(TargetPose& pose, const environment::Terrain& terrain);
+
+// R_ned_from_target: yawed to the heading, then tilted so the target's own z axis
+// points down along -up (its x axis stays in the vertical plane of the heading).
+math::Mat3 TargetRotation(const TargetPose& pose);
 
 // The target's velocity over its last step of dt seconds (NED, m/s).
 math::Vec3 TargetVelocity(const Target& target, double dt_s);

@@ -34,7 +34,7 @@ std::expected<void, Error> CheckPoint(const math::Vec3& p, const char* what) {
 }  // namespace
 
 std::expected<std::vector<Target>, Error> ResolvePlacement(const TargetPlacement& p, const LibraryMesh& mesh,
-                                                           double ground_altitude_m, std::uint64_t seed) {
+                                                           const environment::Terrain& terrain, std::uint64_t seed) {
   const std::uint32_t count = p.count == 0 ? 1 : p.count;
   if (count > kMaxTargetsPerPlacement)
     return Invalid("count " + std::to_string(count) + " is above " + std::to_string(kMaxTargetsPerPlacement));
@@ -54,10 +54,13 @@ std::expected<std::vector<Target>, Error> ResolvePlacement(const TargetPlacement
     if (!w.allFinite() || w.norm() > 2.0 * kMaxPlacementRadiusM)
       return Invalid("path waypoint offsets must be finite and within " + Str(2.0 * kMaxPlacementRadiusM) + " m");
   math::Vec3 centre = p.position_ned_m;
-  if (mesh.on_ground) centre.z() = -ground_altitude_m;
+  if (mesh.on_ground && centre.allFinite()) centre.z() = -terrain.HeightAt(centre.x(), centre.y());
   if (auto ok = CheckPoint(centre, "position"); !ok) return std::unexpected(ok.error());
-  if (!mesh.on_ground && -centre.z() < ground_altitude_m)
-    return Invalid("altitude " + Str(-centre.z()) + " m is below the ground (" + Str(ground_altitude_m) + " m)");
+  // In the air: above the ground under the point.
+  const auto below_ground = [&](const math::Vec3& at) { return -at.z() < terrain.HeightAt(at.x(), at.y()); };
+  if (!mesh.on_ground && below_ground(centre))
+    return Invalid("altitude " + Str(-centre.z()) + " m is below the ground (" +
+                   Str(terrain.HeightAt(centre.x(), centre.y())) + " m)");
 
   std::mt19937_64 random(seed);
   // Targets placed at random stand at least two bounding radii apart (never inside one
@@ -93,7 +96,11 @@ std::expected<std::vector<Target>, Error> ResolvePlacement(const TargetPlacement
         return Invalid("cannot place " + std::to_string(count) + " " + mesh.name + " targets " + Str(clearance) +
                        " m apart within " + Str(p.radius_m) + " m");
       if (auto ok = CheckPoint(t.pose.position_ned_m, "a random position"); !ok) return std::unexpected(ok.error());
+      if (!mesh.on_ground && below_ground(t.pose.position_ned_m))
+        return Invalid("a random position at " + Str(-t.pose.position_ned_m.z()) + " m is below the ground");
     }
+    // A ground target stands on the terrain at its point, tilted with the slope.
+    if (mesh.on_ground) SettleOnTerrain(t.pose, terrain);
     t.previous_pose = t.pose;
     if (!p.path_offsets_ned_m.empty()) {
       t.path.speed_mps = p.speed_mps;
@@ -102,7 +109,7 @@ std::expected<std::vector<Target>, Error> ResolvePlacement(const TargetPlacement
         math::Vec3 w = t.pose.position_ned_m + offset;
         if (mesh.on_ground) w.z() = t.pose.position_ned_m.z();
         if (auto ok = CheckPoint(w, "a path waypoint"); !ok) return std::unexpected(ok.error());
-        if (!mesh.on_ground && -w.z() < ground_altitude_m) return Invalid("a path waypoint is below the ground");
+        if (!mesh.on_ground && below_ground(w)) return Invalid("a path waypoint is below the ground");
         t.path.waypoints_ned_m.push_back(w);
       }
     }

@@ -12,6 +12,7 @@
 #include "server/range/range_assets.h"
 #include "server/range/target.h"
 #include "shared/common/error.h"
+#include "shared/environment/terrain.h"
 #include "shared/math/types.h"
 
 namespace sortie::range {
@@ -37,11 +38,12 @@ struct TargetPlacement {
   std::string label;                                // default "<mesh>-<id>"
 };
 
-// The targets for `placement` of `mesh`, on flat ground at `ground_altitude_m`, drawn
-// with `seed` when random. Ids and labels are left for the World to assign. Errors name
+// The targets for `placement` of `mesh` over `terrain` (ground meshes stand on it,
+// tilted with its slope; airborne ones must be above it), drawn with `seed` when
+// random. Ids and labels are left for the World to assign. Errors name
 // the field: non-finite or out-of-range values, count, radius, health, path, speed, or a
 // random placement too crowded for its targets to stand clear of one another.
 std::expected<std::vector<Target>, Error> ResolvePlacement(const TargetPlacement& placement, const LibraryMesh& mesh,
-                                                           double ground_altitude_m, std::uint64_t seed);
+                                                           const environment::Terrain& terrain, std::uint64_t seed);
 
 }  // namespace sortie::range

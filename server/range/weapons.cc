@@ -121,7 +121,8 @@ const WeaponsPhase::Cell* WeaponsPhase::FindCell(std::int64_t key) const {
 }
 
 // Inlined into Step's loop over the sieved rounds.
-[[gnu::always_inline]] inline void WeaponsPhase::Collide(std::size_t i, double fraction, double ground_down_m,
+[[gnu::always_inline]] inline void WeaponsPhase::Collide(std::size_t i, double fraction,
+                                                         const environment::Terrain& terrain, double ceiling_down_m,
                                                          WeaponsStepResult& out) {
   // The earliest thing along the segment from state_[i] to next_[i] wins; a round the
   // sieve passed for its age alone, in an empty cell above the ground, only expires.
@@ -131,21 +132,25 @@ const WeaponsPhase::Cell* WeaponsPhase::FindCell(std::int64_t key) const {
   const weapons::Ballistics::RoundState& to = next_[i];
   const double z1 = to.z;
   const Cell* cell = FindCell(CellKey(CellIndex(to.x), CellIndex(to.y)));
-  if (cell == nullptr && z1 < ground_down_m) {
+  const math::Vec3 p0(from.x, from.y, from.z);
+  const math::Vec3 p1(to.x, to.y, z1);
+  // The ground: only a step that ends below the terrain's highest point can meet it, and
+  // it meets it if it ends under the ground there (a step is about a metre, far shorter
+  // than the terrain's grid spacing, so a step cannot pass through a crest and out
+  // again with both ends above it by more than the crest's curvature over a metre).
+  double best_t = 2.0;
+  if (z1 >= ceiling_down_m && -z1 <= terrain.HeightAt(to.x, to.y)) best_t = terrain.SegmentHit(p0, p1).value_or(1.0);
+  if (cell == nullptr && best_t > 1.0) {
     if (age >= max_age_steps_) {
       out.expired.push_back({id_[i], shooter_[i]});
       retired_.push_back(static_cast<std::uint32_t>(i));
     }
     return;
   }
-  const math::Vec3 p0(from.x, from.y, from.z);
-  const math::Vec3 p1(to.x, to.y, z1);
 
   // The earliest thing along the segment: t in [0, 1], the ground first.
-  double best_t = 2.0;
   const Candidate* best = nullptr;
   math::Vec3 best_local = math::Vec3::Zero();
-  if (p1.z() >= ground_down_m) best_t = p0.z() >= ground_down_m ? 0.0 : (ground_down_m - p0.z()) / (p1.z() - p0.z());
 
   for (std::uint32_t k = cell ? cell->first : 0, end = cell ? cell->first + cell->count : 0; k < end; ++k) {
     const Candidate& c = candidates_[cell_members_[k]];
@@ -184,7 +189,8 @@ const WeaponsPhase::Cell* WeaponsPhase::FindCell(std::int64_t key) const {
   }
 }
 
-void WeaponsPhase::Step(const std::vector<Hittable>& hittables, double ground_altitude_m, WeaponsStepResult& out) {
+void WeaponsPhase::Step(const std::vector<Hittable>& hittables, const environment::Terrain& terrain,
+                        WeaponsStepResult& out) {
   out.Clear();
   ++steps_;
   BuildGrid(hittables);
@@ -201,8 +207,9 @@ void WeaponsPhase::Step(const std::vector<Hittable>& hittables, double ground_al
   ballistics_.StepMany(state_.data(), next_.data(), nullptr, step_s_, settled);
   ballistics_.StepMany(state_.data() + settled, next_.data() + settled, new_fraction_.data(), step_s_, n - settled);
 
-  // Pass 2, the sieve: the few rounds whose step could end something (round_sieve.h).
-  const double ground_down_m = -ground_altitude_m;
+  // Pass 2, the sieve: the few rounds whose step could end something (round_sieve.h);
+  // for the ground, those below the terrain's highest point.
+  const double ground_down_m = -terrain.MaxHeight();
   SieveQuery sieve;
   sieve.end = next_.data();
   sieve.born = born_.data();
@@ -216,7 +223,7 @@ void WeaponsPhase::Step(const std::vector<Hittable>& hittables, double ground_al
   // cells hold. Results come in round order.
   retired_.clear();
   for (const std::uint32_t i : attention_)
-    Collide(i, i < settled ? 1.0 : new_fraction_[i - settled], ground_down_m, out);
+    Collide(i, i < settled ? 1.0 : new_fraction_[i - settled], terrain, ground_down_m, out);
 
   // Pass 4: the end of the step becomes the state; retired rounds leave.
   state_.swap(next_);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "server/range/target.h"
+#include "shared/environment/terrain.h"
 #include "shared/math/types.h"
 #include "shared/weapons/ballistics.h"
 
@@ -78,9 +79,9 @@ class WeaponsPhase {
   bool AddRound(std::uint32_t round_id, std::uint32_t shooter, const math::Vec3& position_ned_m,
                 const math::Vec3& velocity_ned_mps, double fraction_of_step);
 
-  // One step: fly, collide, retire. The ground is flat at `ground_altitude_m`. What
+  // One step: fly, collide, retire; a round that meets the terrain impacts on it. What
   // happened replaces `out`'s contents, in a deterministic order.
-  void Step(const std::vector<Hittable>& hittables, double ground_altitude_m, WeaponsStepResult& out);
+  void Step(const std::vector<Hittable>& hittables, const environment::Terrain& terrain, WeaponsStepResult& out);
 
   std::size_t RoundsInFlight() const { return state_.size(); }
   // Round i's state now (i < RoundsInFlight(); order changes as rounds retire).
@@ -109,7 +110,8 @@ class WeaponsPhase {
   // Round i's step, from state_[i] to next_[i] (flown for `fraction` of the step),
   // against the ground and its cell's candidates: a hit, impact or expiry goes into
   // `out` and the round into retired_.
-  void Collide(std::size_t i, double fraction, double ground_down_m, WeaponsStepResult& out);
+  void Collide(std::size_t i, double fraction, const environment::Terrain& terrain, double ceiling_down_m,
+               WeaponsStepResult& out);
   // Drops the rounds listed in retired_ (ascending indices).
   void RemoveRetired();
 

@@ -4,34 +4,26 @@
 #include <cctype>
 #include <cstdio>
 
-#include "shared/aircraft/f16/f16_step.h"
-#include "shared/math/rotation.h"
-#include "sortie/v1/sortie.pb.h"
-
 namespace sortie::range {
 namespace {
 
 constexpr std::size_t kMaxCallsignLength = 16;
+constexpr std::int64_t kTickMicroseconds = 1000;
+
+static_assert(vehicle::kMaxEffectors == wire::kMaxEffectors, "snapshots carry every effector a type may have");
+// The vehicles' status bits are the protocol's entity flags for the same things.
+constexpr bool SameBit(vehicle::StatusFlag status, wire::EntityFlag flag) {
+  return static_cast<std::uint32_t>(status) == static_cast<std::uint32_t>(flag);
+}
+static_assert(SameBit(vehicle::kStatusOutsideTables, wire::kFlagOutsideTables));
+static_assert(SameBit(vehicle::kStatusSurfaceSaturated, wire::kFlagSurfaceSaturated));
+static_assert(SameBit(vehicle::kStatusOnGround, wire::kFlagOnGround));
+static_assert(SameBit(vehicle::kStatusStalled, wire::kFlagStalled));
 
 bool ValidCallsign(std::string_view callsign) {
   if (callsign.empty() || callsign.size() > kMaxCallsignLength) return false;
   return std::all_of(callsign.begin(), callsign.end(),
                      [](unsigned char c) { return std::isprint(c) != 0 && c != ','; });
-}
-
-// Places a trimmed state at a position and heading: the trim is computed heading north
-// at the origin, so rotate its attitude about the vertical.
-aircraft::F16State Placed(const aircraft::F16State& trimmed, const math::Vec3& position_ned_m, double heading_rad) {
-  aircraft::F16State s = trimmed;
-  const math::Quat yaw(Eigen::AngleAxisd(heading_rad, math::Vec3::UnitZ()));
-  s.body.q_ned_from_body = (yaw * trimmed.body.q_ned_from_body).normalized();
-  s.body.position_ned_m = position_ned_m;
-  return s;
-}
-
-AirframeState AirframeOf(const aircraft::F16State& s) {
-  return {s.body.position_ned_m, s.body.q_ned_from_body * s.body.velocity_body_mps, s.body.q_ned_from_body,
-          s.body.omega_body_radps};
 }
 
 // SplitMix64: seeds for random placements the instructor left to the server.
@@ -48,57 +40,17 @@ std::string Metres(const math::Vec3& p) {
   return text;
 }
 
-constexpr std::int64_t kTickMicroseconds = 1000;
+AirframeState AirframeOf(const vehicle::Pose& p) {
+  return {p.position_ned_m, p.velocity_ned_mps, p.q_ned_from_body, p.omega_body_radps};
+}
 
 }  // namespace
 
-bool IsWeaponsEvent(EventType type) {
-  switch (type) {
-    case EventType::kRoundFired:
-    case EventType::kRoundImpact:
-    case EventType::kHit:
-    case EventType::kOutOfAmmunition: return true;
-    default: return false;
-  }
-}
-
-const char* ToString(EventType type) {
-  switch (type) {
-    case EventType::kSessionCreated: return "session_created";
-    case EventType::kSessionStarted: return "session_started";
-    case EventType::kSessionPaused: return "session_paused";
-    case EventType::kSessionResumed: return "session_resumed";
-    case EventType::kSessionEnded: return "session_ended";
-    case EventType::kJoined: return "joined";
-    case EventType::kLeft: return "left";
-    case EventType::kCrashed: return "crashed";
-    case EventType::kRespawned: return "respawned";
-    case EventType::kRemoved: return "removed";
-    case EventType::kFault: return "fault";
-    case EventType::kFrozen: return "frozen";
-    case EventType::kUnfrozen: return "unfrozen";
-    case EventType::kRepositioned: return "repositioned";
-    case EventType::kSnapshotRate: return "snapshot_rate";
-    case EventType::kRecorderError: return "recorder_error";
-    case EventType::kDisconnected: return "disconnected";
-    case EventType::kReconnected: return "reconnected";
-    case EventType::kTargetPlaced: return "target_placed";
-    case EventType::kRoundFired: return "round_fired";
-    case EventType::kRoundImpact: return "round_impact";
-    case EventType::kHit: return "hit";
-    case EventType::kDestroyed: return "destroyed";
-    case EventType::kExplosion: return "explosion";
-    case EventType::kOutOfAmmunition: return "out_of_ammunition";
-  }
-  return "unknown";
-}
-
-World::World(const RangeAssets& assets, const WorldConfig& config, const aircraft::F16Trim& spawn_trim)
+World::World(const RangeAssets& assets, const WorldConfig& config, SpawnPlan spawn)
     : assets_(assets),
-      model_(assets.F16()),
       config_(config),
-      spawn_trim_(spawn_trim),
-      weapons_(assets.F16Ballistics(), assets.F16Gun(), kTickSeconds) {}
+      spawn_(std::move(spawn)),
+      weapons_(assets.RoundBallistics(), assets.RoundGun(), kTickSeconds) {}
 
 Aircraft* World::FindMutable(EntityId id) {
   const auto it = std::lower_bound(aircraft_.begin(), aircraft_.end(), id,
@@ -116,34 +68,81 @@ Target* World::FindTargetMutable(EntityId id) {
 
 const Target* World::FindTarget(EntityId id) const { return const_cast<World*>(this)->FindTargetMutable(id); }
 
-std::expected<EntityId, Error> World::AddAircraft(std::string_view callsign) {
+void World::ReindexFleets() {
+  vehicle::ForEachVehicle([&]<class V>() {
+    Fleet<V>& fleet = vehicle::Get<V>(fleets_);
+    fleet.index.assign(fleet.states.size(), 0);
+  });
+  for (std::uint32_t i = 0; i < aircraft_.size(); ++i) {
+    const Aircraft& a = aircraft_[i];
+    vehicle::WithVehicle(a.type, [&]<class V>() { vehicle::Get<V>(fleets_).index[a.slot] = i; });
+  }
+}
+
+std::expected<EntityId, Error> World::AddAircraft(std::string_view callsign, vehicle::VehicleTypeIndex type) {
   if (!ValidCallsign(callsign))
     return std::unexpected(Error{"callsign must be 1.." + std::to_string(kMaxCallsignLength) +
                                  " printable characters without commas, got '" + std::string(callsign) + "'"});
+  if (type >= vehicle::kVehicleTypeCount)
+    return std::unexpected(Error{"vehicle type " + std::to_string(type) + " is not registered"});
   for (const Aircraft& a : aircraft_)
     if (a.callsign == callsign) return std::unexpected(Error{"callsign '" + std::string(callsign) + "' is taken"});
-  Aircraft a;
-  a.id = next_id_++;
-  a.callsign = std::string(callsign);
-  const math::Vec3 spawn(0.0, config_.spawn_spacing_m * next_spawn_slot_++, spawn_trim_.state.body.position_ned_m.z());
-  a.spawn_state = Placed(spawn_trim_.state, spawn, 0.0);
-  aircraft::InitialiseF16FlightControl(model_, spawn_trim_.controls, a.spawn_state);
-  a.spawn_throttle = spawn_trim_.controls.throttle;
-  a.state = a.spawn_state;
-  a.held_throttle = a.spawn_throttle;
-  a.health = config_.aircraft_health;
-  a.gun = LoadedGun(assets_.F16Gun());
-  scores_.AddShooter(a.id, a.callsign);
-  aircraft_.push_back(std::move(a));  // ids increase, so the list stays sorted
-  AddEvent(EventType::kJoined, aircraft_.back().id, aircraft_.back().callsign + " spawned");
-  return aircraft_.back().id;
+  return vehicle::WithVehicle(type, [&]<class V>() -> std::expected<EntityId, Error> {
+    const TypeSpawn<V>& spawn = vehicle::Get<V>(spawn_);
+    if (!spawn.trim)
+      return std::unexpected(Error{"this session cannot spawn a " + std::string(V::kInfo.name) + ": " +
+                                   spawn.trim.error().message});
+    // The type's next slot in its line, which must stand clear of the terrain.
+    std::uint32_t& next_slot = next_spawn_slot_[type];
+    const std::uint32_t slot_in_line = next_slot % spawn.layout.slots;
+    typename V::State state = spawn.trim->state;
+    V::MoveTo(state, spawn.layout.first_ned_m + static_cast<double>(slot_in_line) * spawn.layout.step_ned_m);
+    const typename V::Model& model = assets_.Vehicles().Get<V>();
+    if (auto crash = V::Crashed(model, state, *config_.terrain))
+      return std::unexpected(Error{"spawn slot " + std::to_string(slot_in_line) + " of the " +
+                                   std::string(V::kInfo.name) + " at " + Metres(V::PoseOf(state).position_ned_m) +
+                                   " is not clear of the terrain (" + std::string(*crash) + ")"});
+    ++next_slot;
+    Fleet<V>& fleet = vehicle::Get<V>(fleets_);
+    Aircraft a;
+    a.id = next_id_++;
+    a.callsign = std::string(callsign);
+    a.type = type;
+    a.slot = static_cast<std::uint32_t>(fleet.states.size());
+    a.pose = V::PoseOf(state);
+    a.held_throttle = spawn.trim->throttle;
+    a.health = config_.aircraft_health;
+    if (const weapons::GunType* gun = assets_.Gun(type)) a.gun = LoadedGun(*gun);
+    a.turbulence = environment::MakeTurbulenceState(config_.weather.seed, a.id);
+    fleet.states.push_back(state);
+    fleet.spawns.push_back(state);
+    fleet.index.push_back(static_cast<std::uint32_t>(aircraft_.size()));
+    scores_.AddShooter(a.id, a.callsign);
+    aircraft_.push_back(std::move(a));  // ids increase, so the list stays sorted
+    AddEvent(EventType::kJoined, aircraft_.back().id,
+             aircraft_.back().callsign + " spawned (" + std::string(V::kInfo.name) + ")");
+    return aircraft_.back().id;
+  });
 }
 
 bool World::RemoveAircraft(EntityId id, std::string_view reason) {
   Aircraft* a = FindMutable(id);
   if (!a) return false;
   AddEvent(EventType::kRemoved, id, a->callsign + " removed: " + std::string(reason));
+  // Its slot is taken by the last of its type's array.
+  vehicle::WithVehicle(a->type, [&]<class V>() {
+    Fleet<V>& fleet = vehicle::Get<V>(fleets_);
+    const std::uint32_t last = static_cast<std::uint32_t>(fleet.states.size() - 1);
+    if (a->slot != last) {
+      fleet.states[a->slot] = fleet.states[last];
+      fleet.spawns[a->slot] = fleet.spawns[last];
+      aircraft_[fleet.index[last]].slot = a->slot;
+    }
+    fleet.states.pop_back();
+    fleet.spawns.pop_back();
+  });
   aircraft_.erase(aircraft_.begin() + (a - aircraft_.data()));
+  ReindexFleets();
   return true;
 }
 
@@ -154,7 +153,7 @@ bool World::SubmitInput(EntityId id, const PilotInput& input) {
   a->input = input;
   a->has_input = true;
   a->last_input_tick = tick_;
-  a->held_throttle = input.stick.throttle;
+  a->held_throttle = input.controls.stick.throttle;
   return true;
 }
 
@@ -163,31 +162,47 @@ bool World::SetFrozen(EntityId id, bool frozen) {
   if (!a) return false;
   if (a->frozen != frozen) {
     a->frozen = frozen;
-    // A frozen aircraft is held where it is; the flight control restarts from rest so
+    // A frozen aircraft is held where it is; its control system restarts from rest so
     // nothing wound up while frozen comes out when released.
-    aircraft::InitialiseF16FlightControl(
-        model_, {a->held_throttle, a->state.surface_rad.x(), a->state.surface_rad.y(), a->state.surface_rad.z()},
-        a->state);
+    vehicle::WithVehicle(a->type, [&]<class V>() {
+      V::Hold(assets_.Vehicles().Get<V>(), vehicle::Get<V>(fleets_).states[a->slot]);
+    });
     AddEvent(frozen ? EventType::kFrozen : EventType::kUnfrozen, id, a->callsign + (frozen ? " frozen" : " released"));
   }
   return true;
 }
 
-bool World::Reposition(EntityId id, const aircraft::F16Trim& trim, const math::Vec3& position_ned_m, double heading_rad) {
+std::expected<void, Error> World::Reposition(EntityId id, const vehicle::AnyTrimmed& trim) {
   Aircraft* a = FindMutable(id);
-  if (!a) return false;
-  a->state = Placed(trim.state, position_ned_m, heading_rad);
-  aircraft::InitialiseF16FlightControl(model_, trim.controls, a->state);
-  a->held_throttle = trim.controls.throttle;
+  if (!a) return std::unexpected(Error{"no aircraft " + std::to_string(id)});
+  if (trim.index() != a->type)
+    return std::unexpected(Error{"the trim is for a " + std::string(vehicle::InfoOf(static_cast<vehicle::VehicleTypeIndex>(trim.index())).name) +
+                                 ", aircraft " + std::to_string(id) + " is a " + std::string(vehicle::InfoOf(a->type).name)});
+  auto placed = vehicle::WithVehicle(a->type, [&]<class V>() -> std::expected<void, Error> {
+    const auto& trimmed = std::get<vehicle::kVehicleIndex<V>>(trim);
+    if (auto crash = V::Crashed(assets_.Vehicles().Get<V>(), trimmed.state, *config_.terrain))
+      return std::unexpected(Error{"the new position " + Metres(V::PoseOf(trimmed.state).position_ned_m) +
+                                   " is not clear of the terrain (" + std::string(*crash) + ")"});
+    vehicle::Get<V>(fleets_).states[a->slot] = trimmed.state;
+    a->pose = V::PoseOf(trimmed.state);
+    a->held_throttle = trimmed.throttle;
+    return {};
+  });
+  if (!placed) return placed;
   AddEvent(EventType::kRepositioned, id, a->callsign + " repositioned");
-  return true;
+  return {};
 }
 
 void World::Respawn(Aircraft& a) {
-  a.state = a.spawn_state;
-  a.held_throttle = a.spawn_throttle;
+  vehicle::WithVehicle(a.type, [&]<class V>() {
+    Fleet<V>& fleet = vehicle::Get<V>(fleets_);
+    fleet.states[a.slot] = fleet.spawns[a.slot];
+    a.pose = V::PoseOf(fleet.states[a.slot]);
+    const auto& trim = vehicle::Get<V>(spawn_).trim;
+    a.held_throttle = trim ? trim->throttle : 0.0;
+  });
   a.health = config_.aircraft_health;
-  a.gun = LoadedGun(assets_.F16Gun());  // a new sortie from the spawn point
+  if (const weapons::GunType* gun = assets_.Gun(a.type)) a.gun = LoadedGun(*gun);  // a new sortie
 }
 
 std::expected<std::vector<EntityId>, Error> World::PlaceTargets(const TargetPlacement& placement, std::uint64_t seed) {
@@ -195,7 +210,7 @@ std::expected<std::vector<EntityId>, Error> World::PlaceTargets(const TargetPlac
   if (!mesh) return std::unexpected(mesh.error());
   const bool drawn = seed == 0;
   if (drawn) seed = NextSeed(placement_seeds_);
-  auto placed = ResolvePlacement(placement, **mesh, config_.ground_altitude_m, seed);
+  auto placed = ResolvePlacement(placement, **mesh, *config_.terrain, seed);
   if (!placed) return std::unexpected(placed.error());
   if (targets_.size() + placed->size() > kMaxTargetsInWorld)
     return std::unexpected(Error{"the range holds at most " + std::to_string(kMaxTargetsInWorld) + " targets (" +
@@ -228,39 +243,101 @@ bool World::RemoveTarget(EntityId id, std::string_view reason) {
   return true;
 }
 
-void World::Step() {
-  ++tick_;
-  for (Target& t : targets_) AdvanceTarget(t, kTickSeconds);
-  start_states_.clear();
-  teleported_.assign(aircraft_.size(), false);
-  for (const Aircraft& a : aircraft_) start_states_.push_back(AirframeOf(a.state));
+bool World::InputStale(const Aircraft& a) const {
+  return !a.has_input || tick_ - a.last_input_tick > config_.input_timeout_ticks;
+}
 
-  std::vector<EntityId> removed;
-  for (std::size_t i = 0; i < aircraft_.size(); ++i) {
-    Aircraft& a = aircraft_[i];
-    if (a.frozen) continue;
-    // The applied input, or neutral stick with the throttle held (and the trigger
-    // released) once it is stale.
-    control::StickInput stick{0.0, 0.0, 0.0, a.held_throttle};
-    const bool stale = !a.has_input || tick_ - a.last_input_tick > config_.input_timeout_ticks;
-    if (!stale) stick = a.input.stick;
-    const auto demand = aircraft::F16DemandFromStick(model_, stick);
+control::PilotControls World::ControlsNow(const Aircraft& a) const {
+  if (!InputStale(a)) return a.input.controls;
+  // A stale input: stick centred, throttle held, and the wheel brakes on, so an
+  // aircraft on the ground whose pilot's link dropped comes to rest.
+  control::PilotControls held;
+  held.stick.throttle = a.held_throttle;
+  held.brake_left = held.brake_right = 1.0;
+  return held;
+}
+
+std::expected<math::Vec3, Fault> World::AirAt(Aircraft& a) {
+  const environment::WindModel& wind = config_.weather.wind;
+  if (!wind.TurbulenceOn() && wind.Config().wind_speed_mps == 0.0) return math::Vec3::Zero();
+  // How fast it flies through the frozen gust field: its airspeed at the last tick.
+  const double airspeed = (a.pose.velocity_ned_mps - a.wind_ned_mps).norm();
+  return environment::StepWind(
+      wind, {environment::HeightAboveTerrain(*config_.terrain, a.pose.position_ned_m), airspeed, a.pose.q_ned_from_body},
+      a.turbulence);
+}
+
+void World::SetWeather(SessionWeather weather) {
+  config_.weather = std::move(weather);
+  for (Aircraft& a : aircraft_) a.turbulence = environment::MakeTurbulenceState(config_.weather.seed, a.id);
+  const environment::WeatherConfig& w = config_.weather.wind.Config();
+  char text[160];
+  std::snprintf(text, sizeof text, "weather: wind from %03.0f deg at %.1f m/s, turbulence %s, seed %llu",
+                w.wind_from_rad * 180.0 / 3.14159265358979323846, w.wind_speed_mps, environment::ToString(w.turbulence),
+                static_cast<unsigned long long>(config_.weather.seed));
+  AddEvent(EventType::kWeather, 0, text);
+}
+
+template <class V>
+void World::StepFleet() {
+  Fleet<V>& fleet = vehicle::Get<V>(fleets_);
+  const typename V::Model& model = assets_.Vehicles().Get<V>();
+  const environment::Terrain& terrain = *config_.terrain;
+  for (std::size_t slot = 0; slot < fleet.states.size(); ++slot) {
+    Aircraft& a = aircraft_[fleet.index[slot]];
+    if (a.frozen || a.fault) continue;
+    typename V::State& state = fleet.states[slot];
     // Inputs are validated before they reach the mailbox; should one slip through, fly
-    // neutral rather than stop.
-    const aircraft::F16Demand d =
-        demand ? *demand : aircraft::F16Demand{math::Vec3::Zero(), a.held_throttle, true};
-    if (auto ticked = aircraft::TickF16(model_, d, a.state); !ticked) {
+    // neutral controls rather than stop.
+    auto demand = V::DemandFrom(model, a.applied, config_.control_mode);
+    if (!demand) demand = V::DemandFrom(model, control::PilotControls{}, config_.control_mode);
+    const environment::Environment env{&terrain, a.wind_ned_mps};
+    if (auto ticked = V::Tick(model, *demand, env, state); !ticked) {
       // Fault isolation: this aircraft goes back to its spawn; everyone else flies on.
-      ++a.faults;
-      AddEvent(EventType::kFault, a.id, a.callsign + ": " + Describe(ticked.error()) + "; reset to spawn");
-      Respawn(a);
-      teleported_[i] = true;
+      a.fault = ticked.error();
       continue;
     }
-    if (-a.state.body.position_ned_m.z() <= config_.ground_altitude_m) {
+    a.pose = V::PoseOf(state);
+    a.crash = V::Crashed(model, state, terrain);
+  }
+}
+
+void World::Step() {
+  ++tick_;
+  for (Target& t : targets_) AdvanceTarget(t, kTickSeconds, *config_.terrain);
+
+  // The type-independent part: where each aircraft starts, what flies it, the air.
+  for (Aircraft& a : aircraft_) {
+    a.start_pose = a.pose;
+    a.teleported = false;
+    a.fault.reset();
+    a.crash.reset();
+    a.applied = ControlsNow(a);
+    if (auto air = AirAt(a)) {
+      a.wind_ned_mps = *air;
+    } else {
+      a.fault = air.error();  // handled with the vehicles' own faults below
+      a.wind_ned_mps.setZero();
+    }
+  }
+  // Each type's aircraft in their own loop.
+  vehicle::ForEachVehicle([&]<class V>() { StepFleet<V>(); });
+
+  // Faults, crashes and guns, in id order.
+  std::vector<EntityId> removed;
+  for (Aircraft& a : aircraft_) {
+    if (a.fault) {
+      ++a.faults;
+      AddEvent(EventType::kFault, a.id, a.callsign + ": " + Describe(*a.fault) + "; reset to spawn");
+      Respawn(a);
+      a.turbulence = environment::MakeTurbulenceState(config_.weather.seed, a.id);
+      a.teleported = true;
+      continue;
+    }
+    if (a.crash) {
       ++a.crashes;
-      AddEvent(EventType::kCrashed, a.id, a.callsign + " hit the ground");
-      teleported_[i] = true;
+      AddEvent(EventType::kCrashed, a.id, a.callsign + " crashed: " + std::string(*a.crash));
+      a.teleported = true;
       if (config_.crash_policy == CrashPolicy::kRespawn) {
         Respawn(a);
         AddEvent(EventType::kRespawned, a.id, a.callsign + " respawned");
@@ -269,11 +346,11 @@ void World::Step() {
       }
       continue;
     }
-    FireGun(a, start_states_[i]);
+    if (!a.frozen) FireGun(a);
   }
 
   CollectHittables();
-  weapons_.Step(hittables_, config_.ground_altitude_m, weapons_result_);
+  weapons_.Step(hittables_, *config_.terrain, weapons_result_);
   std::vector<EntityId> destroyed;
   ApplyWeaponsResults(destroyed);
   for (EntityId id : destroyed) {
@@ -289,17 +366,18 @@ void World::Step() {
   for (EntityId id : removed) RemoveAircraft(id, "crashed");
 }
 
-void World::FireGun(Aircraft& a, const AirframeState& start) {
-  const weapons::GunType& gun = assets_.F16Gun();
-  const bool stale = !a.has_input || tick_ - a.last_input_tick > config_.input_timeout_ticks;
-  PullTrigger(gun, !stale && a.input.trigger, kTickMicroseconds, a.gun, trigger_);
+void World::FireGun(Aircraft& a) {
+  const weapons::GunType* gun = assets_.Gun(a.type);
+  if (gun == nullptr) return;  // an unarmed type's trigger does nothing
+  PullTrigger(*gun, !InputStale(a) && a.input.trigger, kTickMicroseconds, a.gun, trigger_);
   if (trigger_.out_of_ammunition)
     AddEvent(EventType::kOutOfAmmunition, a.id, a.callsign + ": trigger pulled with no rounds left");
   if (trigger_.fire_offsets_us.empty()) return;
-  const AirframeState end = AirframeOf(a.state);
+  const AirframeState start = AirframeOf(a.start_pose);
+  const AirframeState end = AirframeOf(a.pose);
   for (const std::int64_t offset_us : trigger_.fire_offsets_us) {
     const double at = static_cast<double>(offset_us) / kTickMicroseconds;
-    const MuzzleState muzzle = Muzzle(gun, Interpolate(start, end, at));
+    const MuzzleState muzzle = Muzzle(*gun, Interpolate(start, end, at));
     const std::uint32_t round = next_round_id_++;
     if (!weapons_.AddRound(round, a.id, muzzle.position_ned_m, muzzle.velocity_ned_mps, 1.0 - at)) continue;
     scores_.Fired(a.id, tick_);
@@ -321,26 +399,25 @@ void World::CollectHittables() {
     Hittable h;
     h.entity = t.id;
     h.model = t.model;
-    h.rotation0 = TargetRotation(t.previous_pose.heading_rad);
-    h.rotation1 = TargetRotation(t.pose.heading_rad);
+    h.rotation0 = TargetRotation(t.previous_pose);
+    h.rotation1 = TargetRotation(t.pose);
     h.position0 = t.previous_pose.position_ned_m;
     h.position1 = t.pose.position_ned_m;
     hittables_.push_back(h);
   }
-  for (std::size_t i = 0; i < aircraft_.size(); ++i) {
-    const Aircraft& a = aircraft_[i];
+  for (const Aircraft& a : aircraft_) {
     Hittable h;
     h.entity = a.id;
-    h.model = assets_.F16CollisionMesh();
-    h.rotation1 = a.state.body.q_ned_from_body.toRotationMatrix();
-    h.position1 = a.state.body.position_ned_m;
+    h.model = assets_.CollisionMesh(a.type);
+    h.rotation1 = a.pose.q_ned_from_body.toRotationMatrix();
+    h.position1 = a.pose.position_ned_m;
     // An aircraft that jumped (respawn, reset) is not swept from where it was.
-    if (teleported_[i]) {
+    if (a.teleported) {
       h.rotation0 = h.rotation1;
       h.position0 = h.position1;
     } else {
-      h.rotation0 = start_states_[i].q_ned_from_body.toRotationMatrix();
-      h.position0 = start_states_[i].position_ned_m;
+      h.rotation0 = a.start_pose.q_ned_from_body.toRotationMatrix();
+      h.position0 = a.start_pose.position_ned_m;
     }
     hittables_.push_back(h);
   }
@@ -389,7 +466,7 @@ void World::ApplyWeaponsResults(std::vector<EntityId>& aircraft_destroyed) {
     Event explosion;
     explosion.type = EventType::kExplosion;
     explosion.entity = hit.target;
-    explosion.position_ned_m = target ? target->pose.position_ned_m : aircraft->state.body.position_ned_m;
+    explosion.position_ned_m = target ? target->pose.position_ned_m : aircraft->pose.position_ned_m;
     explosion.text = name + " exploded";
     AddEvent(std::move(destroyed));
     AddEvent(std::move(explosion));
@@ -417,32 +494,33 @@ void World::AddEvent(EventType type, EntityId entity, std::string text) {
 
 void World::AddEvent(Event event) {
   event.tick = tick_;
-  if (!IsWeaponsEvent(event.type)) urgent_events_ = true;
+  if (!wire::IsWeaponsEvent(event.type)) urgent_events_ = true;
   events_.push_back(std::move(event));
 }
 
-wire::EntitySample World::Sample(const Aircraft& a) const {
-  const aircraft::F16State& s = a.state;
-  const aircraft::F16Controls controls{a.held_throttle, s.surface_rad.x(), s.surface_rad.y(), s.surface_rad.z()};
-  const aircraft::F16Evaluation e = aircraft::EvaluateF16(model_, s, controls);
+vehicle::Observation World::Observe(const Aircraft& a) const {
+  return vehicle::WithVehicle(a.type, [&]<class V>() {
+    const environment::Environment env{config_.terrain, a.wind_ned_mps};
+    return V::Observe(assets_.Vehicles().Get<V>(), vehicle::Get<V>(fleets_).states[a.slot], env);
+  });
+}
+
+wire::EntitySample World::Sample(const Aircraft& a, const vehicle::Observation& o) const {
   wire::EntitySample out;
   out.entity_id = a.id;
-  out.position_ned_m = s.body.position_ned_m;
-  out.velocity_ned_mps = s.body.q_ned_from_body * s.body.velocity_body_mps;
-  out.q_ned_from_body = s.body.q_ned_from_body;
-  out.omega_body_radps = s.body.omega_body_radps;
-  out.surfaces_rad = s.surface_rad;
+  out.position_ned_m = a.pose.position_ned_m;
+  out.velocity_ned_mps = a.pose.velocity_ned_mps;
+  out.q_ned_from_body = a.pose.q_ned_from_body;
+  out.omega_body_radps = a.pose.omega_body_radps;
+  out.effectors = o.effectors;
+  out.effector_count = static_cast<std::uint8_t>(vehicle::InfoOf(a.type).effectors.size());
   out.throttle = a.held_throttle;
-  out.afterburner = s.power_percent > model_.data.engine.power_mil;
   out.health = a.health;
-  out.specific_force_body_mps2 = e.specific_force_body_mps2;
-  out.angular_accel_body_radps2 = e.rate.body.omega_body_radps2;
-  std::uint32_t flags = 0;
-  if (a.frozen) flags |= v1::ENTITY_FLAG_FROZEN;
-  if (s.envelope_flags != 0) flags |= v1::ENTITY_FLAG_OUTSIDE_TABLES;
-  if (s.control_flags & (aircraft::kElevatorSaturated | aircraft::kAileronSaturated | aircraft::kRudderSaturated))
-    flags |= v1::ENTITY_FLAG_SURFACE_SATURATED;
-  if (!a.has_input || tick_ - a.last_input_tick > config_.input_timeout_ticks) flags |= v1::ENTITY_FLAG_INPUT_STALE;
+  out.specific_force_body_mps2 = o.specific_force_body_mps2;
+  out.angular_accel_body_radps2 = o.angular_accel_body_radps2;
+  std::uint32_t flags = o.status;
+  if (a.frozen) flags |= wire::kFlagFrozen;
+  if (InputStale(a)) flags |= wire::kFlagInputStale;
   out.flags = flags;
   out.last_input_sequence = a.has_input ? a.input.sequence : 0;
   out.rounds_left = a.gun.rounds_left;
@@ -460,7 +538,7 @@ wire::EntitySample World::Sample(const Target& t) const {
   out.has_dynamics = false;
   out.position_ned_m = t.pose.position_ned_m;
   out.velocity_ned_mps = TargetVelocity(t, kTickSeconds);
-  out.q_ned_from_body = math::Quat(Eigen::AngleAxisd(t.pose.heading_rad, math::Vec3::UnitZ()));
+  out.q_ned_from_body = math::Quat(TargetRotation(t.pose));
   out.health = t.health;
   return out;
 }

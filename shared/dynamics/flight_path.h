@@ -2,7 +2,9 @@
 // formulates its equations: airspeed V, angle of attack alpha, sideslip beta, heading
 // chi, flight-path angle gamma and velocity roll mu. Sortie integrates body velocity and
 // a quaternion instead; these functions recover the paper's variables exactly. Pure;
-// any thread may call them. There is no wind yet, so air- and ground-relative agree.
+// any thread may call them. They describe whatever velocity they are given: a vehicle
+// passes its air-relative state (ground velocity minus the wind at it) for V, alpha, beta
+// and mu, and its ground velocity for the track.
 #pragma once
 
 #include <algorithm>

@@ -6,8 +6,8 @@
 namespace sortie::geometry {
 namespace {
 
-constexpr std::array<std::string_view, 6> kNames = {"truck", "tank",  "container",
-                                                     "banner", "drone", "f16"};
+constexpr std::array<std::string_view, 7> kNames = {"truck", "tank", "container", "banner",
+                                                     "drone", "f16",  "c172"};
 
 }  // namespace
 

@@ -13,6 +13,17 @@ namespace {
 
 using google::protobuf::RepeatedField;
 
+// The core's flag bits are the protocol's.
+constexpr bool SameBit(EntityFlag core, v1::EntityFlag proto) {
+  return static_cast<std::uint32_t>(core) == static_cast<std::uint32_t>(proto);
+}
+static_assert(SameBit(kFlagFrozen, v1::ENTITY_FLAG_FROZEN));
+static_assert(SameBit(kFlagOutsideTables, v1::ENTITY_FLAG_OUTSIDE_TABLES));
+static_assert(SameBit(kFlagSurfaceSaturated, v1::ENTITY_FLAG_SURFACE_SATURATED));
+static_assert(SameBit(kFlagInputStale, v1::ENTITY_FLAG_INPUT_STALE));
+static_assert(SameBit(kFlagOnGround, v1::ENTITY_FLAG_ON_GROUND));
+static_assert(SameBit(kFlagStalled, v1::ENTITY_FLAG_STALLED));
+
 std::int32_t Quantise(double value, double step) {
   constexpr double kMax = std::numeric_limits<std::int32_t>::max();
   const double q = std::round(value / step);
@@ -53,12 +64,14 @@ void EncodeEntity(const EntitySample& s, v1::EntityState& out) {
   q->Add(Quantise(sign * s.q_ned_from_body.z(), 1.0 / kQuaternionScale));
   if (s.has_dynamics) {
     Put(s.omega_body_radps, kRateStepRadps, out.mutable_body_rates_mrad_s());
-    Put(s.surfaces_rad * units::kDegreesPerRadian, kSurfaceStepDeg, out.mutable_surfaces_cdeg());
     Put(s.specific_force_body_mps2, kSpecificForceStepMps2, out.mutable_specific_force_mm_s2());
     Put(s.angular_accel_body_radps2, kAngularAccelStepRadps2, out.mutable_angular_accel_mrad_s2());
   }
   out.set_throttle_permille(static_cast<std::uint32_t>(std::clamp(std::round(s.throttle * 1000.0), 0.0, 1000.0)));
-  out.set_afterburner(s.afterburner);
+  auto* effectors = out.mutable_effectors_e4();
+  effectors->Reserve(s.effector_count);
+  for (std::size_t i = 0; i < s.effector_count && i < kMaxEffectors; ++i)
+    effectors->Add(Quantise(s.effectors[i], kEffectorStep));
   out.set_health(s.health);
   out.set_flags(s.flags);
   out.set_last_input_sequence(s.last_input_sequence);
@@ -75,14 +88,15 @@ std::expected<EntitySample, Error> DecodeEntity(const v1::EntityState& in) {
   if (!position) return std::unexpected(position.error());
   auto velocity = Get(in.velocity_cm_s(), kVelocityStepMps, "velocity_cm_s");
   if (!velocity) return std::unexpected(velocity.error());
-  // A sender leaves all four dynamics fields out for an entity without dynamics (a
-  // target); either all four are there or none.
-  const bool no_dynamics = in.body_rates_mrad_s().empty() && in.surfaces_cdeg().empty() &&
-                           in.specific_force_mm_s2().empty() && in.angular_accel_mrad_s2().empty();
+  // A sender leaves all three dynamics fields out for an entity without dynamics (a
+  // target); either all three are there or none.
+  const bool no_dynamics = in.body_rates_mrad_s().empty() && in.specific_force_mm_s2().empty() &&
+                           in.angular_accel_mrad_s2().empty();
   auto rates = Get(in.body_rates_mrad_s(), kRateStepRadps, "body_rates_mrad_s", no_dynamics);
   if (!rates) return std::unexpected(rates.error());
-  auto surfaces = Get(in.surfaces_cdeg(), kSurfaceStepDeg, "surfaces_cdeg", no_dynamics);
-  if (!surfaces) return std::unexpected(surfaces.error());
+  if (static_cast<std::size_t>(in.effectors_e4_size()) > kMaxEffectors)
+    return std::unexpected(Error{"EntityState.effectors_e4: at most " + std::to_string(kMaxEffectors) +
+                                 " values, found " + std::to_string(in.effectors_e4_size())});
   auto force = Get(in.specific_force_mm_s2(), kSpecificForceStepMps2, "specific_force_mm_s2", no_dynamics);
   if (!force) return std::unexpected(force.error());
   auto angular = Get(in.angular_accel_mrad_s2(), kAngularAccelStepRadps2, "angular_accel_mrad_s2", no_dynamics);
@@ -98,9 +112,9 @@ std::expected<EntitySample, Error> DecodeEntity(const v1::EntityState& in) {
   s.velocity_ned_mps = *velocity;
   s.q_ned_from_body = q;
   s.omega_body_radps = *rates;
-  s.surfaces_rad = *surfaces * units::kRadiansPerDegree;
+  s.effector_count = static_cast<std::uint8_t>(in.effectors_e4_size());
+  for (int i = 0; i < in.effectors_e4_size(); ++i) s.effectors[static_cast<std::size_t>(i)] = in.effectors_e4(i) * kEffectorStep;
   s.throttle = in.throttle_permille() / 1000.0;
-  s.afterburner = in.afterburner();
   s.health = in.health();
   s.specific_force_body_mps2 = *force;
   s.angular_accel_body_radps2 = *angular;

@@ -14,8 +14,9 @@ namespace sortie::wire {
 void EncodeEntity(const EntitySample& sample, v1::EntityState& out);
 
 // Reads an EntityState; fails (naming the field) if a vector field has the wrong number
-// of components or the quaternion is zero. The four dynamics fields (rates, surfaces,
-// specific force, angular acceleration) may all be empty: an entity without dynamics.
+// of components, more effectors than kMaxEffectors come, or the quaternion is zero. The
+// three dynamics fields (rates, specific force, angular acceleration) may all be empty:
+// an entity without dynamics.
 std::expected<EntitySample, Error> DecodeEntity(const v1::EntityState& in);
 
 }  // namespace sortie::wire

@@ -42,7 +42,11 @@ db::SessionId MakeSession(db::SessionStore& store, int aircraft, int minutes) {
   s.crash_policy = "respawn";
   const db::SessionId id = *store.CreateSession(s);
   for (int a = 1; a <= aircraft; ++a)
-    (void)store.AddEntity({id, static_cast<db::EntityId>(a), "aircraft", "f16", "VIPER" + std::to_string(a), 0, 0});
+    db::EntityRecord e{id, static_cast<db::EntityId>(a), "aircraft", "f16", "VIPER" + std::to_string(a), 0, 0};
+    e.display_name = "F-16C";
+    e.acmi_type = "Air+FixedWing";
+    e.effectors = {"elevator_rad", "aileron_rad", "rudder_rad", "power_percent", "afterburner_ratio"};
+    (void)store.AddEntity(e);
   for (int t = 0; t < 10; ++t)
     (void)store.AddEntity({id, static_cast<db::EntityId>(100 + t), "target", "truck", "truck-" + std::to_string(t), 0, 0});
   std::vector<db::SampleRecord> batch;
@@ -70,7 +74,7 @@ db::SessionId MakeSession(db::SessionStore& store, int aircraft, int minutes) {
       r.alpha_rad = 0.06;
       r.mach = r.airspeed_mps / 336.0;
       r.throttle = 0.6;
-      r.power_percent = 40.0;
+      r.effectors = {-0.02, 0.01, 0.0, 40.0, 0.0};
       r.nz_g = 1.25;
       r.health = 30;
       batch.push_back(r);

@@ -10,6 +10,16 @@
 // 0-10 m of it (so the broad phase finds candidates and the narrow phase has real work;
 // about a third of the rounds near a target strike it). Every round that retires is
 // replaced between ticks, so every tick flies the full count.
+//
+// Over terrain (BM_WeaponsPhaseOverTerrain): the same scene built over the synthetic DEM
+// of the terrain tests (tests/data/terrain/: a valley floor at 200 m, a hill to 800 m, a
+// slope rising south to 1,200 m, the sea to the east), resampled at 25 m over a 7 km
+// radius: ground targets stand on it, the others fly 300-1,500 m above it, and rounds
+// that miss a ground target, or meet a hill on their way, impact on the terrain. Run
+// beside the flat scene in the same process (interleaved repetitions compare the two):
+//   build/release/bin/sortie_weapons_bench --benchmark_repetitions=8
+//     --benchmark_enable_random_interleaving=true --benchmark_filter='/20000/100'
+//   (one command line)
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -19,13 +29,45 @@
 
 #include <benchmark/benchmark.h>
 
+#include <GeographicLib/UTMUPS.hpp>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
 #include "server/range/range_assets.h"
+#include "server/range/target.h"
 #include "server/range/weapons.h"
+#include "shared/environment/dem/dem_loader.h"
 
 namespace {
 
 using namespace sortie;
 using math::Vec3;
+
+// Flat ground at sea level (the benchmark's rounds meet it).
+const environment::Terrain& SeaLevel() {
+  static const environment::Terrain terrain = *environment::Terrain::Flat(0.0);
+  return terrain;
+}
+
+// The synthetic DEM about its centre (UTM 11N 640000, 4000000; the origin at 200 m).
+const environment::Terrain& SyntheticDem() {
+  static const environment::Terrain terrain = [] {
+    double lat = 0.0, lon = 0.0;
+    GeographicLib::UTMUPS::Reverse(11, true, 640000.0, 4000000.0, lat, lon);
+    environment::DemOptions options;
+    options.grid_spacing_m = 25.0;
+    options.radius_m = 7000.0;
+    auto t = environment::LoadDemTerrain(std::filesystem::path(SORTIE_TERRAIN_DATA_DIR) / "synthetic-utm11.tif",
+                                         *geodesy::RangeOrigin::Make({lat, lon, 200.0}), options, {}, "synthetic");
+    if (!t) {
+      std::fprintf(stderr, "cannot load the synthetic DEM: %s\n", t.error().message.c_str());
+      std::exit(1);
+    }
+    return std::move(*t);
+  }();
+  return terrain;
+}
 
 const range::RangeAssets& Assets() {
   static const std::unique_ptr<const range::RangeAssets> assets = std::move(*range::RangeAssets::Load());
@@ -37,7 +79,8 @@ struct Scene {
   std::vector<Vec3> round_positions, round_velocities;
 };
 
-Scene MakeScene(int target_count, int round_count, std::uint64_t seed) {
+// Targets stand on (or fly above) `terrain`.
+Scene MakeScene(int target_count, int round_count, std::uint64_t seed, const environment::Terrain& terrain) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const char* meshes[] = {"truck", "tank", "container", "banner", "drone"};
@@ -48,9 +91,15 @@ Scene MakeScene(int target_count, int round_count, std::uint64_t seed) {
     range::Hittable h;
     h.entity = static_cast<std::uint32_t>(i + 1000);
     h.model = mesh.model;
-    const double altitude = mesh.on_ground ? 0.0 : 300.0 + 1200.0 * unit(rng);
-    h.position0 = h.position1 = Vec3(r * std::cos(bearing), r * std::sin(bearing), -altitude);
-    h.rotation0 = h.rotation1 = range::TargetRotation(2.0 * std::numbers::pi * unit(rng));
+    const double north = r * std::cos(bearing), east = r * std::sin(bearing);
+    const double altitude = terrain.HeightAt(north, east) + (mesh.on_ground ? 0.0 : 300.0 + 1200.0 * unit(rng));
+    range::TargetPose pose;
+    pose.position_ned_m = Vec3(north, east, -altitude);
+    pose.heading_rad = 2.0 * std::numbers::pi * unit(rng);
+    // Ground targets tilt with the slope they stand on, as the World places them.
+    if (mesh.on_ground) range::SettleOnTerrain(pose, terrain);
+    h.position0 = h.position1 = pose.position_ned_m;
+    h.rotation0 = h.rotation1 = range::TargetRotation(pose);
     scene.targets.push_back(h);
   }
   for (int i = 0; i < round_count; ++i) {
@@ -67,14 +116,14 @@ Scene MakeScene(int target_count, int round_count, std::uint64_t seed) {
   return scene;
 }
 
-void BM_WeaponsPhase(benchmark::State& bench) {
+void RunWeaponsPhase(benchmark::State& bench, const environment::Terrain& terrain) {
   const int rounds = static_cast<int>(bench.range(0)), target_count = static_cast<int>(bench.range(1));
   // No targets (0): the same rounds with nothing to hit, the cost of flight and the
   // ground alone.
-  const Scene scene = MakeScene(std::max(target_count, 100), rounds, 20261212);
+  const Scene scene = MakeScene(std::max(target_count, 100), rounds, 20261212, terrain);
   const std::vector<range::Hittable> none;
   const std::vector<range::Hittable>& targets = target_count == 0 ? none : scene.targets;
-  range::WeaponsPhase phase(Assets().F16Ballistics(), Assets().F16Gun(), 1e-3);
+  range::WeaponsPhase phase(Assets().RoundBallistics(), Assets().RoundGun(), 1e-3);
   std::uint32_t next_id = 1;
   std::size_t refill = 0;
   const auto fill = [&] {
@@ -87,7 +136,7 @@ void BM_WeaponsPhase(benchmark::State& bench) {
   range::WeaponsStepResult result;
   std::uint64_t hits = 0, impacts = 0, ticks = 0;
   for (auto _ : bench) {
-    phase.Step(targets, 0.0, result);
+    phase.Step(targets, terrain, result);
     hits += result.hits.size();
     impacts += result.impacts.size();
     ++ticks;
@@ -101,6 +150,9 @@ void BM_WeaponsPhase(benchmark::State& bench) {
       benchmark::Counter(static_cast<double>(rounds), benchmark::Counter::kIsIterationInvariantRate |
                                                           benchmark::Counter::kInvert);
 }
+void BM_WeaponsPhase(benchmark::State& bench) { RunWeaponsPhase(bench, SeaLevel()); }
+void BM_WeaponsPhaseOverTerrain(benchmark::State& bench) { RunWeaponsPhase(bench, SyntheticDem()); }
+
 // The goal's case first, then how the cost grows with rounds and with targets.
 BENCHMARK(BM_WeaponsPhase)
     ->Args({20000, 100})
@@ -110,6 +162,15 @@ BENCHMARK(BM_WeaponsPhase)
     ->Args({20000, 10})
     ->Args({20000, 400})
     ->Args({20000, 1000})
+    ->Args({20000, 0})
+    ->Unit(benchmark::kMicrosecond);
+// Over the DEM: the goal's case, the cost of flight and the ground alone, and more
+// targets.
+BENCHMARK(BM_WeaponsPhaseOverTerrain)
+    ->Args({20000, 100})
+    ->Args({5000, 100})
+    ->Args({50000, 100})
+    ->Args({20000, 400})
     ->Args({20000, 0})
     ->Unit(benchmark::kMicrosecond);
 

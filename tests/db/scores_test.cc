@@ -487,12 +487,13 @@ void WriteVersionOneFile(const fs::path& path) {
     VALUES (5, 'station-1', 'trainee', 'VIPER 1', 1, 'f16', '2026-01-02T03:05:01.000Z', 1000);
     INSERT INTO entities (session_id, entity_id, kind, type, callsign, created_tick,
                           removed_tick)
-    VALUES (5, 1, 'aircraft', 'f16', 'VIPER 1', 1000, 0);
+    VALUES (5, 1, 'aircraft', 'f16', 'VIPER 1', 1000, 0), (5, 2, 'target', 'truck', 'truck-2', 1000, 0);
     INSERT INTO events (session_id, tick, type, entity_id, text)
     VALUES (5, 1000, 'joined', 1, 'VIPER 1'), (5, 80000, 'crashed', 1, 'at 412 kt');
-    INSERT INTO samples (session_id, entity_id, tick, north_m, east_m, down_m, qw, health, flags)
-    VALUES (5, 1, 1000, 10.5, -20.25, -3048.0, 1.0, 100, 1),
-           (5, 1, 1020, 11.5, -20.0, -3047.5, 1.0, 99, 1);
+    INSERT INTO samples (session_id, entity_id, tick, north_m, east_m, down_m, qw, elevator_rad, aileron_rad,
+                         rudder_rad, throttle, power_percent, health, flags)
+    VALUES (5, 1, 1000, 10.5, -20.25, -3048.0, 1.0, -0.05, 0.01, 0.002, 0.8, 75.0, 100, 1),
+           (5, 1, 1020, 11.5, -20.0, -3047.5, 1.0, -0.06, 0.02, 0.003, 0.8, 20.0, 99, 1);
   )sql");
   raw.exec("COMMIT");
 }
@@ -506,12 +507,12 @@ TEST_F(ScoresTest, VersionOneFileMigratesAndKeepsItsRows) {
   read_only.read_only = true;
   const auto early = SessionStore::Open(old_file, read_only);
   ASSERT_FALSE(early.has_value());
-  EXPECT_THAT(early.error().message, HasSubstr("schema version 1 is older than 2"));
+  EXPECT_THAT(early.error().message, HasSubstr("schema version 1 is older than 3"));
 
   {
     auto store = SessionStore::Open(old_file);
     ASSERT_TRUE(store.has_value()) << store.error().message;
-    EXPECT_EQ(store->SchemaVersion(), 2);
+    EXPECT_EQ(store->SchemaVersion(), 3);
 
     const auto session = store->GetSession(5);
     ASSERT_TRUE(session.has_value()) << session.error().message;
@@ -525,9 +526,17 @@ TEST_F(ScoresTest, VersionOneFileMigratesAndKeepsItsRows) {
     EXPECT_EQ((*participants)[0].callsign, "VIPER 1");
     EXPECT_EQ((*participants)[0].joined_tick, 1'000u);
     const auto entities = store->Entities(5);
-    ASSERT_EQ(entities->size(), 1u);
+    ASSERT_EQ(entities->size(), 2u);
     EXPECT_EQ((*entities)[0].kind, "aircraft");
     EXPECT_EQ((*entities)[0].created_tick, 1'000u);
+    // Version 3 knows how the debrief shows what version 1 recorded.
+    EXPECT_EQ((*entities)[0].display_name, "F-16C");
+    EXPECT_EQ((*entities)[0].acmi_type, "Air+FixedWing");
+    EXPECT_EQ((*entities)[0].effectors, (std::vector<std::string>{"elevator_rad", "aileron_rad", "rudder_rad",
+                                                                  "power_percent", "afterburner_ratio"}));
+    EXPECT_EQ((*entities)[1].display_name, "Truck");
+    EXPECT_EQ((*entities)[1].acmi_type, "Ground+Vehicle");
+    EXPECT_TRUE((*entities)[1].effectors.empty());
 
     // Old events read back with none of the new fields.
     const auto events = store->Events(5);
@@ -551,6 +560,16 @@ TEST_F(ScoresTest, VersionOneFileMigratesAndKeepsItsRows) {
     EXPECT_EQ(samples[1].down_m, -3047.5);
     EXPECT_EQ(samples[1].health, 99u);
     EXPECT_TRUE(std::isnan(samples[1].mach));  // never written in v1 either
+    // The F-16's surfaces and power became its first effectors; its afterburner ratio
+    // is the power's share above military (50 %), as the debrief computed it before.
+    EXPECT_EQ(samples[0].effectors[0], -0.05);
+    EXPECT_EQ(samples[0].effectors[1], 0.01);
+    EXPECT_EQ(samples[0].effectors[2], 0.002);
+    EXPECT_EQ(samples[0].effectors[3], 75.0);
+    EXPECT_EQ(samples[0].effectors[4], 0.5);
+    EXPECT_EQ(samples[1].effectors[4], 0.0);
+    EXPECT_TRUE(std::isnan(samples[0].effectors[5]));
+    EXPECT_EQ(samples[0].throttle, 0.8);
 
     // The old session takes gunnery now.
     EXPECT_TRUE(store->Scores(5)->empty());
@@ -562,14 +581,14 @@ TEST_F(ScoresTest, VersionOneFileMigratesAndKeepsItsRows) {
   // Reopened: migrated once, still all there.
   auto store = SessionStore::Open(old_file);
   ASSERT_TRUE(store.has_value()) << store.error().message;
-  EXPECT_EQ(store->SchemaVersion(), 2);
+  EXPECT_EQ(store->SchemaVersion(), 3);
   EXPECT_EQ(store->Events(5)->size(), 3u);
   EXPECT_EQ(store->Events(5)->back().round_id, 1u);
   ASSERT_EQ(store->Scores(5)->size(), 1u);
   EXPECT_EQ(store->Scores(5)->front().kills.size(), 1u);
 
   SQLite::Database raw(old_file.string(), SQLite::OPEN_READONLY);
-  EXPECT_EQ(raw.execAndGet("PRAGMA user_version").getInt(), 2);
+  EXPECT_EQ(raw.execAndGet("PRAGMA user_version").getInt(), 3);
   std::set<std::string> event_columns;
   SQLite::Statement columns(raw, "SELECT name FROM pragma_table_info('events')");
   while (columns.executeStep()) event_columns.insert(columns.getColumn(0).getString());

@@ -118,14 +118,10 @@ constexpr double SampleRecord::*kReals[] = {
     &SampleRecord::p_radps,
     &SampleRecord::q_radps,
     &SampleRecord::r_radps,
-    &SampleRecord::elevator_rad,
-    &SampleRecord::aileron_rad,
-    &SampleRecord::rudder_rad,
     &SampleRecord::throttle,
-    &SampleRecord::power_percent,
     &SampleRecord::nz_g,
 };
-static_assert(sizeof(SampleRecord) == 16 + std::size(kReals) * sizeof(double) + 8,
+static_assert(sizeof(SampleRecord) == 16 + (std::size(kReals) + kMaxEffectors) * sizeof(double) + 8,
               "a SampleRecord field is missing from kReals");
 
 // A sample whose every field differs from every other field and from other samples'.
@@ -137,6 +133,7 @@ SampleRecord MakeSample(SessionId session, EntityId entity, Tick tick) {
   int k = 0;
   for (auto field : kReals)
     s.*field = static_cast<double>(tick) * 0.001 + entity * 1000.0 + (++k) / 64.0 - 7.3;
+  for (double& effector : s.effectors) effector = static_cast<double>(tick) * 0.001 + entity * 1000.0 + (++k) / 64.0 - 7.3;
   s.health = 100 - static_cast<std::uint32_t>(tick % 100);
   s.flags = (entity << 8) | static_cast<std::uint32_t>(tick & 0xff);
   return s;
@@ -151,6 +148,8 @@ void ExpectSameSample(const SampleRecord& got, const SampleRecord& want) {
   for (std::size_t i = 0; i < std::size(kReals); ++i)
     EXPECT_TRUE(SameReal(got.*kReals[i], want.*kReals[i]))
         << "real field " << i << ": " << got.*kReals[i] << " vs " << want.*kReals[i];
+  for (std::size_t i = 0; i < kMaxEffectors; ++i)
+    EXPECT_TRUE(SameReal(got.effectors[i], want.effectors[i])) << "effector " << i;
   EXPECT_EQ(got.health, want.health);
   EXPECT_EQ(got.flags, want.flags);
 }
@@ -231,7 +230,7 @@ TEST_F(StoreTest, FreshFileIsMigratedAndDataSurvivesReopen) {
   {
     auto store = SessionStore::Open(File());
     ASSERT_TRUE(store.has_value()) << store.error().message;
-    EXPECT_EQ(store->SchemaVersion(), 2);
+    EXPECT_EQ(store->SchemaVersion(), 3);
     EXPECT_EQ(store->Path(), File());
     auto created = store->CreateSession(MakeSession("first"));
     ASSERT_TRUE(created.has_value()) << created.error().message;
@@ -245,14 +244,14 @@ TEST_F(StoreTest, FreshFileIsMigratedAndDataSurvivesReopen) {
   {
     auto store = SessionStore::Open(File());
     ASSERT_TRUE(store.has_value()) << store.error().message;
-    EXPECT_EQ(store->SchemaVersion(), 2);
+    EXPECT_EQ(store->SchemaVersion(), 3);
     auto session = store->GetSession(id);
     ASSERT_TRUE(session.has_value()) << session.error().message;
     EXPECT_EQ(session->name, "first");
     EXPECT_EQ(*store->SampleCount(id), 1);
   }
   SQLite::Database raw(File().string(), SQLite::OPEN_READONLY);
-  EXPECT_EQ(raw.execAndGet("PRAGMA user_version").getInt(), 2);
+  EXPECT_EQ(raw.execAndGet("PRAGMA user_version").getInt(), 3);
   EXPECT_EQ(raw.execAndGet("PRAGMA journal_mode").getString(), "wal");
   for (const char* table :
        {"sessions", "participants", "entities", "events", "samples", "scores", "kills"})
@@ -266,7 +265,7 @@ TEST_F(StoreTest, ReadOnlyOpenOfAMigratedFileWorks) {
   const SessionId id = MakeStoreWithSamples(File(), 3);
   auto store = SessionStore::Open(File(), ReadOnly());
   ASSERT_TRUE(store.has_value()) << store.error().message;
-  EXPECT_EQ(store->SchemaVersion(), 2);
+  EXPECT_EQ(store->SchemaVersion(), 3);
   EXPECT_EQ(*store->SampleCount(id), 3);
   EXPECT_THAT(store->CreateSession(MakeSession("x")).error().message,
               HasSubstr("attempt to write a readonly database"));
@@ -324,11 +323,11 @@ TEST_F(StoreTest, NewerSchemaIsRefused) {
   MakeStoreWithSamples(File(), 1);
   {
     SQLite::Database raw(File().string(), SQLite::OPEN_READWRITE);
-    raw.exec("PRAGMA user_version = 3");
+    raw.exec("PRAGMA user_version = 4");
   }
-  EXPECT_THAT(OpenError(File()), HasSubstr("schema version 3 is newer than this build knows (2)"));
+  EXPECT_THAT(OpenError(File()), HasSubstr("schema version 4 is newer than this build knows (3)"));
   EXPECT_THAT(OpenError(File(), ReadOnly()),
-              HasSubstr("schema version 3 is newer than this build knows (2)"));
+              HasSubstr("schema version 4 is newer than this build knows (3)"));
 }
 
 TEST_F(StoreTest, ForeignOrEmptyDatabaseIsNotASessionStore) {
@@ -515,7 +514,11 @@ TEST_F(OpenStoreTest, ParticipantsKeepEveryFieldInJoinOrder) {
 
 TEST_F(OpenStoreTest, EntitiesKeepEveryFieldAndTheirRemoval) {
   ASSERT_TRUE(store_->AddEntity({session_, 7, "aircraft", "f16", "VIPER 2", 1'000, 0}).has_value());
-  ASSERT_TRUE(store_->AddEntity({session_, 3, "aircraft", "f16", "VIPER 1", 500, 0}).has_value());
+  EntityRecord with_looks{session_, 3, "aircraft", "f16", "VIPER 1", 500, 0};
+  with_looks.display_name = "F-16C";
+  with_looks.acmi_type = "Air+FixedWing";
+  with_looks.effectors = {"elevator_rad", "afterburner_ratio"};
+  ASSERT_TRUE(store_->AddEntity(with_looks).has_value());
   ASSERT_TRUE(store_->MarkEntityRemoved(session_, 7, 90'000).has_value());
   const auto got = store_->Entities(session_);
   ASSERT_TRUE(got.has_value()) << got.error().message;
@@ -528,6 +531,10 @@ TEST_F(OpenStoreTest, EntitiesKeepEveryFieldAndTheirRemoval) {
   EXPECT_EQ(first.callsign, "VIPER 1");
   EXPECT_EQ(first.created_tick, 500u);
   EXPECT_EQ(first.removed_tick, 0u);
+  EXPECT_EQ(first.display_name, "F-16C");
+  EXPECT_EQ(first.acmi_type, "Air+FixedWing");
+  EXPECT_EQ(first.effectors, (std::vector<std::string>{"elevator_rad", "afterburner_ratio"}));
+  EXPECT_TRUE((*got)[1].effectors.empty());
   EXPECT_EQ((*got)[1].entity_id, 7u);
   EXPECT_EQ((*got)[1].removed_tick, 90'000u);
 

@@ -240,11 +240,7 @@ std::expected<F16Data, Error> LoadF16Data(const TextSource& source) {
 }
 
 std::expected<F16Data, Error> LoadEmbeddedF16Data() {
-  return LoadF16Data([](std::string_view name) -> std::expected<std::string, Error> {
-    for (const EmbeddedFile& file : EmbeddedF16DataFiles())
-      if (file.name == name) return std::string(file.text);
-    return std::unexpected(Error{"not among the embedded data files"});
-  });
+  return LoadF16Data(EmbeddedTextSource(EmbeddedF16DataFiles()));
 }
 
 }  // namespace sortie::aircraft

@@ -105,8 +105,7 @@ struct F16Data {
   double rad_to_deg_reference = 0.0;  // the reference program's 57.29578
 };
 
-// Returns the text of a named data file, or an error saying why it cannot.
-using TextSource = std::function<std::expected<std::string, Error>(std::string_view file_name)>;
+// The loader reads its files through a TextSource (shared/common/embedded_file.h).
 
 // The data files the loader reads, in the order it reads them.
 std::span<const std::string_view> F16DataFileNames();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "shared/aircraft/f16/detail/f16_step_internal.h"
 #include "shared/aircraft/f16/f16_allocation.h"
 #include "shared/aircraft/f16/f16_step.h"
 #include "shared/atmosphere/tp1538.h"
@@ -25,10 +26,10 @@ constexpr double kShortfallTolerance = 1e-9;
 // 50 m/s is not flying a coordinated turn).
 constexpr double kCoordinationMinAirspeedMps = 50.0;
 
-// The body yaw rate of a coordinated turn at the present attitude: the heading rate
-// g tan(phi) / V of a level turn, projected on the body z axis (cos(phi) cos(theta)).
-double CoordinatedYawRate(const F16Model& model, const F16State& state, double airspeed_mps) {
-  const math::Mat3 r = dynamics::NedFromBody(state.body);
+// The body yaw rate of a coordinated turn at the present attitude (r = R_ned_from_body):
+// the heading rate g tan(phi) / V of a level turn, projected on the body z axis
+// (cos(phi) cos(theta)).
+double CoordinatedYawRate(const F16Model& model, const math::Mat3& r, double airspeed_mps) {
   // r(2,1) = sin(phi) cos(theta): the body y axis' downward component.
   return model.gravity_mps2 * r(2, 1) / std::max(airspeed_mps, kCoordinationMinAirspeedMps);
 }
@@ -83,18 +84,31 @@ void InitialiseF16FlightControl(const F16Model&, const F16Controls& trim, F16Sta
   state.control_flags = 0;
 }
 
-std::expected<void, Fault> TickF16(const F16Model& model, const F16Demand& demand, F16State& state) {
+namespace {
+
+std::expected<void, Fault> ValidateDemand(const F16Demand& demand) {
   for (int i = 0; i < 3; ++i) {
     const double c = demand.rate_command_radps[i];
     if (!std::isfinite(c)) return std::unexpected(Fault{"demand.rate_command_radps", "is not finite", c});
     if (std::fabs(c) > kMaxRateCommandRadps)
       return std::unexpected(Fault{"demand.rate_command_radps", "is outside its range", c});
   }
-  if (auto ok = ValidateF16State(state); !ok) return ok;
+  return {};
+}
 
-  // Flight condition at the start of the tick.
+// The tick after validation; `env` null in calm air. There the arithmetic is the calm
+// model's, so calm-air ticks stay bit-identical. One function for both (see f16_step.cc).
+std::expected<void, Fault> Tick(const F16Model& model, const F16Demand& demand, const environment::Environment* env,
+                                F16State& state) {
+  // Flight condition at the start of the tick, relative to the air.
   const math::Vec3& omega = state.body.omega_body_radps;
-  const dynamics::AirAngles air = dynamics::AirAnglesOf(state.body.velocity_body_mps);
+  // The attitude matrix, where the wind or turn coordination needs it (once for both).
+  const math::Mat3 r_ned_from_body = env != nullptr || demand.coordinate_turns ? dynamics::NedFromBody(state.body)
+                                                                               : math::Mat3(math::Mat3::Identity());
+  const math::Vec3 velocity_air_body =
+      env != nullptr ? math::Vec3(state.body.velocity_body_mps - detail::BodyFromNed(r_ned_from_body, env->wind_ned_mps))
+                     : state.body.velocity_body_mps;
+  const dynamics::AirAngles air = dynamics::AirAnglesOf(velocity_air_body);
   const atmosphere::AirData air_data =
       atmosphere::Tp1538AirData(model.data.atmosphere, air.airspeed_mps, -state.body.position_ned_m.z());
 
@@ -105,7 +119,7 @@ std::expected<void, Fault> TickF16(const F16Model& model, const F16Demand& deman
   if (demand.coordinate_turns) {
     const double roll = rate_command.x();
     rate_command.x() = roll * std::cos(air.alpha_rad);
-    rate_command.z() += roll * std::sin(air.alpha_rad) + CoordinatedYawRate(model, state, air.airspeed_mps);
+    rate_command.z() += roll * std::sin(air.alpha_rad) + CoordinatedYawRate(model, r_ned_from_body, air.airspeed_mps);
   }
 
   // Rate loop: the moment that gives the desired angular acceleration.
@@ -131,7 +145,12 @@ std::expected<void, Fault> TickF16(const F16Model& model, const F16Demand& deman
   // Airframe: the surfaces where the actuators have them now drive this step.
   F16State next = state;
   const F16Controls controls{demand.throttle, state.surface_rad.x(), state.surface_rad.y(), state.surface_rad.z()};
-  if (auto stepped = StepF16(model, controls, dynamics::kStepSeconds, next); !stepped) return stepped;
+  // The state (and the wind) were validated above.
+  if (auto stepped = detail::StepF16WithCheckedState(model, controls, dynamics::kStepSeconds,
+                                                     env != nullptr ? &env->wind_ned_mps : nullptr, velocity_air_body,
+                                                     next);
+      !stepped)
+    return stepped;
 
   // The actuators move towards the new command for the next tick.
   std::uint64_t flags = StepF16Actuators(model, command, next);
@@ -167,6 +186,24 @@ std::expected<void, Fault> TickF16(const F16Model& model, const F16Demand& deman
   next.control_flags = flags;
   state = next;
   return {};
+}
+
+}  // namespace
+
+std::expected<void, Fault> TickF16(const F16Model& model, const F16Demand& demand, F16State& state) {
+  if (auto ok = ValidateDemand(demand); !ok) return ok;
+  if (auto ok = ValidateF16State(state); !ok) return ok;
+  return Tick(model, demand, nullptr, state);
+}
+
+std::expected<void, Fault> TickF16(const F16Model& model, const F16Demand& demand, const environment::Environment& env,
+                                   F16State& state) {
+  if (auto ok = ValidateDemand(demand); !ok) return ok;
+  if (auto ok = ValidateF16State(state); !ok) return ok;
+  if (auto ok = ValidateF16Environment(env); !ok) return ok;
+  const math::Vec3& w = env.wind_ned_mps;
+  const bool calm = w.x() == 0.0 && w.y() == 0.0 && w.z() == 0.0;
+  return Tick(model, demand, calm ? nullptr : &env, state);
 }
 
 }  // namespace sortie::aircraft

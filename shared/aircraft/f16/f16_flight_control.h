@@ -14,6 +14,7 @@
 #include "shared/control/actuator.h"
 #include "shared/control/rate_loop.h"
 #include "shared/control/stick_shaping.h"
+#include "shared/environment/environment.h"
 
 namespace sortie::aircraft {
 
@@ -67,11 +68,19 @@ std::expected<F16Demand, Fault> F16DemandFromStick(const F16Model& model, const 
 // and records the result in state.surface_rad; returns rate/position-limit flags.
 std::uint64_t StepF16Actuators(const F16Model& model, const math::Vec3& surface_command_rad, F16State& state);
 
-// One closed-loop tick: rate loop at the current state, allocation, anti-windup,
-// airframe RK4 step (1 ms) with the present surface positions, then the actuators and
-// the loop's memory advance to the next tick. A rejected demand or state, or a
-// non-finite result, leaves the state untouched and returns the fault.
+// One closed-loop tick in calm air: rate loop at the current state, allocation,
+// anti-windup, airframe RK4 step (1 ms) with the present surface positions, then the
+// actuators and the loop's memory advance to the next tick. A rejected demand or state,
+// or a non-finite result, leaves the state untouched and returns the fault.
 std::expected<void, Fault> TickF16(const F16Model& model, const F16Demand& demand, F16State& state);
+
+// The same tick in the environment's wind: the flight control's air data (airspeed,
+// alpha, beta, dynamic pressure) and the airframe's aerodynamics are relative to the
+// air, the airframe integrates the inertial velocity (see f16_step.h). The wind is
+// constant through the tick. A zero wind gives exactly the calm-air tick; a non-finite
+// wind is rejected ("environment.wind_ned_mps"). env.terrain is not used (may be null).
+std::expected<void, Fault> TickF16(const F16Model& model, const F16Demand& demand, const environment::Environment& env,
+                                   F16State& state);
 
 // Sets the flight-control fields of a trimmed state so that a closed-loop tick starts in
 // equilibrium: surfaces at the trim positions, reference at the body rates, integral

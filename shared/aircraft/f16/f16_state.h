@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "shared/dynamics/field_role.h"
 #include "shared/dynamics/rigid_body.h"
 #include "shared/math/types.h"
 
@@ -42,7 +43,7 @@ struct F16State {
   std::uint64_t control_flags = 0;   // F16ControlFlag bits of the last flight-control stage
 };
 
-enum class FieldRole { kIntegrated, kDerived };
+using dynamics::FieldRole;
 
 // Calls visit(name, field, role) for every field of the state, in declaration order.
 // State may be const or not, so one list serves reading and writing.

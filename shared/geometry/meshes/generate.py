@@ -299,6 +299,42 @@ def f16():
     return parts
 
 
+def c172():
+    """The Cessna 172's collision mesh: 8.3 m long from the spinner to the tail, 11.0 m
+    span, high wing; origin at the c.g. (the JSBSim c172p's, 2.0 m aft of the spinner
+    and 0.58 m under the wing's mean line), body axes x forward, z down. Gear legs and
+    wheels as the data's contact points place them: mains 0.44 m aft and 1.09 m out,
+    nose 1.21 m ahead, tyres touching at z = +1.32 (mains) and +1.42 (nose)."""
+    parts = [
+        # Fuselage: (x, half-width, half-height[, 0, centre z]).
+        body_of_revolution(X, 0.0, 0.0, [(2.05, 0, 0, 0.0, 0.05), (1.9, 0.18, 0.18, 0.0, 0.05),
+                                         (1.6, 0.45, 0.42, 0.0, 0.05), (0.9, 0.55, 0.62),
+                                         (-0.9, 0.55, 0.62), (-2.2, 0.4, 0.45, 0.0, -0.1),
+                                         (-4.5, 0.22, 0.25, 0.0, -0.2), (-6.2, 0.1, 0.12, 0.0, -0.25)], 40),
+        # High wing (constant chord, 1.49 m), through the cabin roof.
+        prism(Z, -0.66, -0.52, [(0.55, 0.0), (0.55, 5.5), (-0.94, 5.5), (-0.94, 0.0),
+                                (-0.94, -5.5), (0.55, -5.5)]),
+        # Horizontal tail, 3.45 m span.
+        prism(Z, -0.3, -0.22, [(-5.2, 0.0), (-5.45, 1.72), (-6.05, 1.72), (-6.2, 0.0),
+                               (-6.05, -1.72), (-5.45, -1.72)]),
+        # Vertical fin: profile in (z, x), up to z = -1.6.
+        prism(Y, -0.05, 0.05, [(-0.3, -4.4), (-1.6, -5.6), (-1.6, -6.1), (-0.3, -6.2)]),
+    ]
+    for sign in (1.0, -1.0):
+        # Main gear: a spring-steel leg and the wheel (axis along y, in-plane (z, x)).
+        y_lo, y_hi = sorted((sign * 0.45, sign * 1.0))
+        parts.append(box((-0.5, y_lo, 0.55), (-0.38, y_hi, 1.1), 0.5))
+        y_lo, y_hi = sorted((sign * 1.0, sign * 1.18))
+        parts.append(cylinder(Y, 1.07, -0.44, 0.25, y_lo, y_hi, 20))
+        # Wing struts, from the fuselage's lower side to the wing, 2.4 m out.
+        y_lo, y_hi = sorted((sign * 0.5, sign * 2.4))
+        parts.append(box((-0.1, y_lo, -0.52), (0.05, y_hi, 0.3), 0.5))
+    # Nose gear.
+    parts.append(box((1.15, -0.04, 0.5), (1.27, 0.04, 1.25), 0.5))
+    parts.append(cylinder(Y, 1.22, 1.21, 0.2, -0.07, 0.07, 20))
+    return parts
+
+
 def recentre(parts):
     """Translates the components so that the bounding box's centre is the origin."""
     lo = [min(v[a] for p in parts for v in p.vertices) for a in range(3)]
@@ -321,6 +357,8 @@ MESHES = {
                                          "origin at the centre of its bounding box"),
     "f16": (f16, "F-16 collision mesh, 15.0 m long, 9.45 m span, 4.9 m high (gear down); "
                  "origin at the c.g., 40 % of the length aft of the nose"),
+    "c172": (c172, "Cessna 172 collision mesh, 8.3 m long, 11.0 m span, high wing, fixed gear; "
+                   "origin at the c.g. of the c172p data"),
 }
 
 

@@ -4,7 +4,10 @@ add_library(sortie_sim_cli STATIC
   control_schedule.cc
   maneuver.cc
   maneuver_report.cc
-  commands.cc)
+  trajectory.cc
+  commands.cc
+  c172_commands.cc
+  c172_performance_command.cc)
 target_link_libraries(sortie_sim_cli PUBLIC sortie_core fmt::fmt)
 
 add_executable(sortie-sim main.cc)

@@ -19,6 +19,8 @@
 #include "shared/tools/sim/control_schedule.h"
 #include "shared/tools/sim/maneuver.h"
 #include "shared/tools/sim/maneuver_report.h"
+#include "shared/tools/sim/trajectory.h"
+#include "shared/vehicle/registry.h"
 
 namespace sortie::tools {
 namespace {
@@ -32,7 +34,11 @@ std::unexpected<CommandError> Fail(int code, std::string message) {
   return std::unexpected(CommandError{code, std::move(message)});
 }
 
-std::expected<std::string, Error> ReadFile(const std::filesystem::path& path) {
+std::string_view ConstantsName(F16Constants c) { return c == F16Constants::kTextbook ? "textbook" : "exact"; }
+
+}  // namespace
+
+std::expected<std::string, Error> ReadTextFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::unexpected(Error{"cannot open " + path.string()});
   std::ostringstream text;
@@ -41,15 +47,11 @@ std::expected<std::string, Error> ReadFile(const std::filesystem::path& path) {
   return text.str();
 }
 
-std::string_view ConstantsName(F16Constants c) { return c == F16Constants::kTextbook ? "textbook" : "exact"; }
-
-}  // namespace
-
 std::expected<F16Model, CommandError> LoadModel(const ModelChoice& choice) {
   std::expected<aircraft::F16Data, Error> data =
       choice.data_dir.empty()
           ? aircraft::LoadEmbeddedF16Data()
-          : aircraft::LoadF16Data([&](std::string_view name) { return ReadFile(std::filesystem::path(choice.data_dir) / name); });
+          : aircraft::LoadF16Data([&](std::string_view name) { return ReadTextFile(std::filesystem::path(choice.data_dir) / name); });
   if (!data) return Fail(kExitUsage, "F-16 data: " + data.error().message);
   auto model = aircraft::MakeF16Model(*data, {choice.xcg, choice.constants});
   if (!model) return Fail(kExitUsage, "--xcg: " + model.error().message);
@@ -66,13 +68,18 @@ CommandResult RunTrim(const TrimCommand& command, std::ostream& out) {
   const char* kind = command.request.kind == aircraft::F16TrimKind::kStraight       ? "straight"
                      : command.request.kind == aircraft::F16TrimKind::kPullUp       ? "pull-up"
                                                                                       : "coordinated turn";
-  fmt::print(out, "# F-16 trim ({}), {} constants, xcg {:.3f}\n", kind, ConstantsName(command.model.constants),
-             command.model.xcg);
+  const bool sideslip_matters = command.request.kind != aircraft::F16TrimKind::kStraight;
+  fmt::print(out, "# F-16 trim ({}{}), {} constants, xcg {:.3f}\n", kind,
+             !sideslip_matters                                                      ? ""
+             : command.request.sideslip == aircraft::F16TrimSideslip::kFree ? ", sideslip free"
+                                                                              : ", sideslip zero",
+             ConstantsName(command.model.constants), command.model.xcg);
   fmt::print(out, "airspeed      {:12.4f} ft/s   ({:.3f} m/s, Mach {:.4f})\n",
              MetresToFeet(command.request.airspeed_mps), command.request.airspeed_mps, e.air_data.mach);
   fmt::print(out, "altitude      {:12.4f} ft     ({:.3f} m)\n", MetresToFeet(command.request.altitude_m),
              command.request.altitude_m);
   fmt::print(out, "alpha         {:12.6f} deg\n", RadToDeg(trim->alpha_rad));
+  fmt::print(out, "beta          {:12.6f} deg\n", RadToDeg(trim->beta_rad));
   fmt::print(out, "pitch         {:12.6f} deg\n", RadToDeg(trim->pitch_rad));
   fmt::print(out, "bank          {:12.6f} deg\n", RadToDeg(trim->roll_rad));
   fmt::print(out, "elevator      {:12.6f} deg\n", RadToDeg(trim->controls.elevator_rad));
@@ -178,16 +185,6 @@ void WriteRow(std::ostream& csv, bool textbook, double t, const F16Model& model,
   csv << tail;
 }
 
-// Running extremes of the flight, for the summary.
-struct Extremes {
-  double min = std::numeric_limits<double>::infinity();
-  double max = -std::numeric_limits<double>::infinity();
-  void Add(double v) {
-    min = std::min(min, v);
-    max = std::max(max, v);
-  }
-};
-
 }  // namespace
 
 CommandResult RunFly(const FlyCommand& command, std::ostream& out) {
@@ -199,7 +196,7 @@ CommandResult RunFly(const FlyCommand& command, std::ostream& out) {
 
   std::optional<ControlSchedule> schedule;
   if (!command.inputs_path.empty()) {
-    const auto text = ReadFile(command.inputs_path);
+    const auto text = ReadTextFile(command.inputs_path);
     if (!text) return Fail(kExitUsage, "--inputs: " + text.error().message);
     auto parsed = ControlSchedule::Parse(command.inputs_path, *text, *model);
     if (!parsed) return Fail(kExitUsage, "--inputs: " + parsed.error().message);
@@ -214,8 +211,7 @@ CommandResult RunFly(const FlyCommand& command, std::ostream& out) {
 
   const auto steps = static_cast<std::uint64_t>(std::llround(command.seconds / dynamics::kStepSeconds));
   aircraft::F16State state = trim->state;
-  Extremes nz, alpha, altitude, airspeed;
-  std::uint64_t outside_steps = 0, rows = 0;
+  FlightSummary summary;
   if (command.actuators) aircraft::InitialiseF16FlightControl(*model, trim->controls, state);
   for (std::uint64_t tick = 0;; ++tick) {
     // Without actuators the file's surfaces drive the model directly; with them they are
@@ -225,15 +221,12 @@ CommandResult RunFly(const FlyCommand& command, std::ostream& out) {
     if (command.actuators)
       controls = {commanded.throttle, state.surface_rad.x(), state.surface_rad.y(), state.surface_rad.z()};
     const aircraft::F16Evaluation e = aircraft::EvaluateF16(*model, state, controls);
-    nz.Add(e.load_factor_g.z());
-    alpha.Add(RadToDeg(e.air.alpha_rad));
-    altitude.Add(e.altitude_m);
-    airspeed.Add(e.air.airspeed_mps);
+    summary.Add(e.air.airspeed_mps, e.altitude_m, RadToDeg(e.air.alpha_rad), e.load_factor_g.z());
     if (tick % command.every == 0 || tick == steps) {
       // Seconds come from the tick counter, never from accumulation.
       WriteRow(csv, command.textbook_units, static_cast<double>(tick) * dynamics::kStepSeconds, *model, state,
                controls, command.actuators ? &commanded : nullptr);
-      ++rows;
+      ++summary.rows;
     }
     if (tick == steps) break;
     if (auto stepped = aircraft::StepF16(*model, controls, dynamics::kStepSeconds, state); !stepped)
@@ -242,38 +235,32 @@ CommandResult RunFly(const FlyCommand& command, std::ostream& out) {
     if (command.actuators)
       aircraft::StepF16Actuators(*model, math::Vec3(commanded.elevator_rad, commanded.aileron_rad, commanded.rudder_rad),
                                  state);
-    if (state.envelope_flags != 0) ++outside_steps;
+    if (state.envelope_flags != 0) ++summary.outside_steps;
   }
   csv.close();
   if (!csv) return Fail(kExitFailure, "--out: writing " + command.out_path + " failed");
 
-  const dynamics::FlightPath f = dynamics::FlightPathOf(state.body);
   fmt::print(out, "# F-16 flight, {} constants, xcg {:.3f}\n", ConstantsName(command.model.constants), command.model.xcg);
   fmt::print(out, "trim          {:.1f} ft/s at {:.0f} ft: alpha {:.3f} deg, elevator {:.3f} deg, throttle {:.4f}\n",
              MetresToFeet(command.trim.airspeed_mps), MetresToFeet(command.trim.altitude_m), RadToDeg(trim->alpha_rad),
              RadToDeg(trim->controls.elevator_rad), trim->controls.throttle);
-  fmt::print(out, "flew          {:.3f} s in {} RK4 steps of 1 ms, inputs: {}{}\n", steps * dynamics::kStepSeconds,
-             steps,
-             schedule ? fmt::format("{} rows from {}", schedule->RowCount(), command.inputs_path)
-                      : std::string("trim controls held"),
-             command.actuators ? ", through the actuators" : "");
-  fmt::print(out, "final         airspeed {:.2f} m/s, altitude {:.2f} m, alpha {:.3f} deg, heading {:.2f} deg, "
-                  "climb angle {:.3f} deg, position N {:.1f} m E {:.1f} m\n",
-             f.air.airspeed_mps, -state.body.position_ned_m.z(), RadToDeg(f.air.alpha_rad), RadToDeg(f.heading_rad),
-             RadToDeg(f.flight_path_angle_rad), state.body.position_ned_m.x(), state.body.position_ned_m.y());
-  fmt::print(out, "range         airspeed {:.2f}..{:.2f} m/s, altitude {:.2f}..{:.2f} m, alpha {:.3f}..{:.3f} deg, "
-                  "nz {:.3f}..{:.3f} g\n",
-             airspeed.min, airspeed.max, altitude.min, altitude.max, alpha.min, alpha.max, nz.min, nz.max);
-  fmt::print(out, "envelope      {}\n",
-             outside_steps == 0 ? std::string("inside the tabulated envelope throughout")
-                                : fmt::format("outside the tables for {} ms", outside_steps));
-  fmt::print(out, "wrote         {} rows to {}\n", rows, command.out_path);
+  summary.steps = steps;
+  summary.inputs = (schedule ? fmt::format("{} rows from {}", schedule->RowCount(), command.inputs_path)
+                             : std::string("trim controls held")) +
+                   (command.actuators ? ", through the actuators" : "");
+  summary.final_body = state.body;
+  summary.out_path = command.out_path;
+  PrintFlightSummary(summary, out);
   return {};
 }
 
 CommandResult RunManeuver(const ManeuverCommand& command, std::ostream& out) {
   if (command.list) {
-    for (const ManeuverDefinition& m : PaperManeuvers()) fmt::print(out, "{:<13} {}\n", m.name, m.description);
+    for (const ManeuverDefinition& m : PaperManeuvers())
+      fmt::print(out, "{:<13} [{}] {}\n", m.name, kPaperManeuverTypes, m.description);
+    fmt::print(out, "{:<13} [{}] stick inputs from a file (time_s,stick_roll,stick_pitch,stick_yaw,throttle); "
+                    "rate commands (time_s,p_deg_s,q_deg_s,r_deg_s,throttle) [{}] only\n",
+               "--commands", vehicle::VehicleNames(), kPaperManeuverTypes);
     return {};
   }
   auto model = LoadModel(command.model);
@@ -282,7 +269,7 @@ CommandResult RunManeuver(const ManeuverCommand& command, std::ostream& out) {
   std::optional<ManeuverDefinition> from_file;
   const ManeuverDefinition* definition = nullptr;
   if (!command.commands_path.empty()) {
-    const auto text = ReadFile(command.commands_path);
+    const auto text = ReadTextFile(command.commands_path);
     if (!text) return Fail(kExitUsage, "--commands: " + text.error().message);
     auto parsed = ManeuverFromCsv(*model, command.commands_path, *text, command.trim);
     if (!parsed) return Fail(kExitUsage, "--commands: " + parsed.error().message);

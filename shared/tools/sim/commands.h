@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <expected>
+#include <filesystem>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -13,6 +14,7 @@
 #include "shared/aircraft/f16/f16_model.h"
 #include "shared/aircraft/f16/f16_textbook.h"
 #include "shared/aircraft/f16/f16_trim.h"
+#include "shared/common/error.h"
 
 namespace sortie::tools {
 
@@ -33,6 +35,9 @@ struct ModelChoice {
   aircraft::F16Constants constants = aircraft::F16Constants::kExact;
   std::string data_dir;  // empty: the data compiled into the binary
 };
+
+// The whole text of an input file; the error names the path.
+std::expected<std::string, Error> ReadTextFile(const std::filesystem::path& path);
 
 // Loads the model: from the embedded data, or from the CSV files in `data_dir`.
 std::expected<aircraft::F16Model, CommandError> LoadModel(const ModelChoice& choice);

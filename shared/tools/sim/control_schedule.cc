@@ -10,8 +10,14 @@
 
 namespace sortie::tools {
 
+ControlLimits F16ControlLimits(const aircraft::F16Model& model) {
+  const aircraft::F16Limits& l = model.data.limits;
+  return {l.throttle_min,      l.throttle_max,     -l.elevator_max_deg, l.elevator_max_deg,
+          -l.aileron_max_deg, l.aileron_max_deg, -l.rudder_max_deg,   l.rudder_max_deg};
+}
+
 std::expected<ControlSchedule, Error> ControlSchedule::Parse(std::string_view file, std::string_view text,
-                                                             const aircraft::F16Model& model) {
+                                                             const ControlLimits& limits) {
   const auto at = [&](int line, const std::string& what) {
     return std::unexpected(Error{std::string(file) + ":" + std::to_string(line) + ": " + what});
   };
@@ -23,15 +29,14 @@ std::expected<ControlSchedule, Error> ControlSchedule::Parse(std::string_view fi
     return at(lines.front().line_number,
               "expected the header 'time_s,throttle,elevator_deg,aileron_deg,rudder_deg'");
 
-  const aircraft::F16Limits& limits = model.data.limits;
   struct Column {
     std::string_view name;
     double lo, hi;  // as written in the file (throttle 0..1, surfaces in degrees)
   };
   const Column columns[4] = {{"throttle", limits.throttle_min, limits.throttle_max},
-                             {"elevator_deg", -limits.elevator_max_deg, limits.elevator_max_deg},
-                             {"aileron_deg", -limits.aileron_max_deg, limits.aileron_max_deg},
-                             {"rudder_deg", -limits.rudder_max_deg, limits.rudder_max_deg}};
+                             {"elevator_deg", limits.elevator_min_deg, limits.elevator_max_deg},
+                             {"aileron_deg", limits.aileron_min_deg, limits.aileron_max_deg},
+                             {"rudder_deg", limits.rudder_min_deg, limits.rudder_max_deg}};
 
   ControlSchedule schedule;
   for (size_t i = 1; i < lines.size(); ++i) {
@@ -67,14 +72,10 @@ std::expected<ControlSchedule, Error> ControlSchedule::Parse(std::string_view fi
   return schedule;
 }
 
-aircraft::F16Controls ControlSchedule::At(std::uint64_t tick, const aircraft::F16Controls& trim) const {
-  // The last row whose time has come.
+const ControlSchedule::Row* ControlSchedule::RowAt(std::uint64_t tick) const {
   const auto after = std::upper_bound(rows_.begin(), rows_.end(), tick,
                                       [](std::uint64_t t, const Row& row) { return t < row.tick; });
-  if (after == rows_.begin()) return trim;
-  const Row& row = *(after - 1);
-  return {row.throttle.value_or(trim.throttle), row.elevator_rad.value_or(trim.elevator_rad),
-          row.aileron_rad.value_or(trim.aileron_rad), row.rudder_rad.value_or(trim.rudder_rad)};
+  return after == rows_.begin() ? nullptr : &*(after - 1);
 }
 
 }  // namespace sortie::tools

@@ -126,8 +126,7 @@ const ManeuverDefinition* FindManeuver(std::string_view name) {
   return nullptr;
 }
 
-std::expected<ManeuverDefinition, Error> ManeuverFromCsv(const aircraft::F16Model& model, std::string_view file,
-                                                        std::string_view text, const aircraft::F16TrimRequest& trim) {
+std::expected<CommandFile, Error> ParseCommandFile(std::string_view file, std::string_view text) {
   const auto at = [&](int line, const std::string& what) {
     return std::unexpected(Error{std::string(file) + ":" + std::to_string(line) + ": " + what});
   };
@@ -139,18 +138,12 @@ std::expected<ManeuverDefinition, Error> ManeuverFromCsv(const aircraft::F16Mode
     return !lines.empty() && lines.front().fields.size() == 5 &&
            std::equal(header.begin(), header.end(), lines.front().fields.begin());
   };
-  const bool stick = matches(kStickHeader);
-  if (!stick && !matches(kRateHeader))
+  CommandFile parsed;
+  parsed.stick = matches(kStickHeader);
+  if (!parsed.stick && !matches(kRateHeader))
     return at(1, "expected the header 'time_s,p_deg_s,q_deg_s,r_deg_s,throttle' or "
                  "'time_s,stick_roll,stick_pitch,stick_yaw,throttle'");
-
-  struct Row {
-    std::uint64_t tick;
-    math::Vec3 rates;
-    std::optional<double> throttle;
-    bool coordinate_turns;
-  };
-  std::vector<Row> rows;
+  std::vector<CommandFileRow>& rows = parsed.rows;
   for (size_t i = 1; i < lines.size(); ++i) {
     const tables::CsvLine& line = lines[i];
     if (line.fields.size() != 5) return at(line.line_number, "expected 5 fields, found " + std::to_string(line.fields.size()));
@@ -163,7 +156,8 @@ std::expected<ManeuverDefinition, Error> ManeuverFromCsv(const aircraft::F16Mode
     const double steps = values[0] / dynamics::kStepSeconds;
     if (values[0] < 0.0 || std::fabs(steps - std::round(steps)) > 1e-6)
       return at(line.line_number, "time_s must be non-negative and on a 1 ms step boundary");
-    Row row{static_cast<std::uint64_t>(std::round(steps)), math::Vec3::Zero(), std::nullopt, stick};
+    CommandFileRow row{line.line_number, static_cast<std::uint64_t>(std::round(steps)),
+                       math::Vec3(values[1], values[2], values[3]), std::nullopt};
     if (!rows.empty() && row.tick <= rows.back().tick) return at(line.line_number, "time_s must increase from row to row");
     if (!line.fields[4].empty()) {
       const auto throttle = tables::ParseNumber(line.fields[4]);
@@ -171,19 +165,43 @@ std::expected<ManeuverDefinition, Error> ManeuverFromCsv(const aircraft::F16Mode
         return at(line.line_number, "throttle: expected a number within 0..1");
       row.throttle = *throttle;
     }
-    if (stick) {
-      // As a station's input: validated, clamped, shaped.
-      const auto demand = aircraft::F16DemandFromStick(model, {values[1], values[2], values[3], row.throttle.value_or(0.0)});
-      if (!demand) return at(line.line_number, Describe(demand.error()));
-      row.rates = demand->rate_command_radps;
-    } else {
-      row.rates = math::Vec3(DegToRad(values[1]), DegToRad(values[2]), DegToRad(values[3]));
-      if (row.rates.cwiseAbs().maxCoeff() > DegToRad(360.0))
-        return at(line.line_number, "rate commands must be within +-360 deg/s");
-    }
     rows.push_back(row);
   }
   if (rows.empty()) return at(lines.back().line_number + 1, "expected at least one command row");
+  return parsed;
+}
+
+std::expected<ManeuverDefinition, Error> ManeuverFromCsv(const aircraft::F16Model& model, std::string_view file,
+                                                        std::string_view text, const aircraft::F16TrimRequest& trim) {
+  const auto parsed = ParseCommandFile(file, text);
+  if (!parsed) return std::unexpected(parsed.error());
+  const bool stick = parsed->stick;
+  const auto at = [&](int line, const std::string& what) {
+    return std::unexpected(Error{std::string(file) + ":" + std::to_string(line) + ": " + what});
+  };
+
+  struct Row {
+    std::uint64_t tick;
+    math::Vec3 rates;
+    std::optional<double> throttle;
+    bool coordinate_turns;
+  };
+  std::vector<Row> rows;
+  for (const CommandFileRow& in : parsed->rows) {
+    Row row{in.tick, math::Vec3::Zero(), in.throttle, stick};
+    if (stick) {
+      // As a station's input: validated, clamped, shaped.
+      const auto demand = aircraft::F16DemandFromStick(
+          model, {in.values.x(), in.values.y(), in.values.z(), row.throttle.value_or(0.0)});
+      if (!demand) return at(in.line_number, Describe(demand.error()));
+      row.rates = demand->rate_command_radps;
+    } else {
+      row.rates = math::Vec3(DegToRad(in.values.x()), DegToRad(in.values.y()), DegToRad(in.values.z()));
+      if (row.rates.cwiseAbs().maxCoeff() > DegToRad(360.0))
+        return at(in.line_number, "rate commands must be within +-360 deg/s");
+    }
+    rows.push_back(row);
+  }
 
   ManeuverDefinition m;
   m.name = std::string(file);

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <expected>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -17,6 +18,7 @@
 #include "shared/aircraft/f16/f16_model.h"
 #include "shared/aircraft/f16/f16_trim.h"
 #include "shared/common/error.h"
+#include "shared/math/types.h"
 
 namespace sortie::tools {
 
@@ -32,8 +34,27 @@ struct ManeuverDefinition {
 };
 
 // The four manoeuvres of the paper, with the initial conditions Sortie flies them from.
+// They are body-rate commands to the F-16's flight control, so only the F-16 flies them
+// (the types, as registry names, that each serves).
+inline constexpr std::string_view kPaperManeuverTypes = "f16";
 std::span<const ManeuverDefinition> PaperManeuvers();
 const ManeuverDefinition* FindManeuver(std::string_view name);
+
+// A command file's rows, checked for form only (header, field count, numbers, times on
+// 1 ms boundaries and increasing, throttle within 0..1): what the F-16's rate and stick
+// files and any type's stick file share. The type then checks the values as its own
+// inputs. Errors read "<file>:<line>: ...".
+struct CommandFileRow {
+  int line_number = 0;
+  std::uint64_t tick = 0;                  // the row applies from tick * 1 ms until the next row
+  math::Vec3 values = math::Vec3::Zero();  // p, q, r in deg/s, or stick roll, pitch, yaw
+  std::optional<double> throttle;          // empty cell: the trim throttle
+};
+struct CommandFile {
+  bool stick = false;  // else rate commands
+  std::vector<CommandFileRow> rows;  // at least one
+};
+std::expected<CommandFile, Error> ParseCommandFile(std::string_view file_name, std::string_view text);
 
 // A manoeuvre from a CSV of rate commands (time_s,p_deg_s,q_deg_s,r_deg_s,throttle) or
 // of stick inputs (time_s,stick_roll,stick_pitch,stick_yaw,throttle); rows hold from

@@ -15,7 +15,7 @@ struct Unit {
   double to_si;
 };
 
-constexpr std::array<Unit, 14> kUnits = {{
+constexpr std::array<Unit, 16> kUnits = {{
     {Dimension::kLength, "m", 1.0},
     {Dimension::kLength, "ft", units::kMetresPerFoot},
     {Dimension::kLength, "km", 1000.0},
@@ -30,6 +30,8 @@ constexpr std::array<Unit, 14> kUnits = {{
     {Dimension::kAngularRate, "rad/s", 1.0},
     {Dimension::kTime, "s", 1.0},
     {Dimension::kTime, "ms", 1e-3},
+    {Dimension::kMass, "kg", 1.0},
+    {Dimension::kMass, "lb", 0.45359237},  // the pound of mass: a weight in lb as a handbook gives it
 }};
 
 }  // namespace
@@ -42,6 +44,7 @@ std::string_view UnitsOf(Dimension dimension) {
     case Dimension::kAngularRate: return "deg/s, rad/s";
     case Dimension::kTime: return "s, ms";
     case Dimension::kDimensionless: return "no unit";
+    case Dimension::kMass: return "kg, lb";
   }
   return "";
 }

@@ -2,6 +2,7 @@
 // few seconds. Checks exit codes and the summary's lines, not timings.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <regex>
 
 #include "client/link/link.h"
@@ -150,6 +151,38 @@ TEST_F(BotTest, LosingTheServerIsAnError) {
       << r.out;
 }
 
+TEST_F(BotTest, ACircuitNeedsARunwayAndSaysSo) {
+  // The default range is flat ground without runways.
+  const ProcessResult r = Bot({"--db", server_->Database().string(), "--count", "1", "--seconds", "2",
+                               "--aircraft", "c172", "--pattern", "circuit"});
+  ASSERT_FALSE(r.timed_out);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("has no runway"), std::string::npos) << r.out;
+}
+
+TEST(BotCircuit, AC172StartsItsCircuitOnTheRangesRunway) {
+  // A range with one runway on flat ground at the origin: the C172 spawns on it, brakes
+  // on, and the circuit pilot releases them and rolls; a full circuit (five minutes,
+  // client/bot/circuit_test.cc flies it in the World) is more than a test should wait.
+  const auto dir = sortie::testing::UniqueTestDirectory(::testing::TempDir(), "bot-circuit");
+  std::ofstream(dir / "range.toml") << "[[range.runway]]\nname = \"09\"\nthreshold_north_m = 0.0\n"
+                                       "threshold_east_m = 0.0\nheading_deg = 90.0\nlength_m = 1500.0\n"
+                                       "width_m = 30.0\n";
+  auto server = ServerProcess::Start({SORTIE_SERVER_PATH, dir, "", {"--config", (dir / "range.toml").string()}});
+  ASSERT_TRUE(server) << server.error();
+  const ProcessResult r = RunProcess({SORTIE_BOT_PATH, "--server", server->Address(), "--db", server->Database().string(),
+                                      "--count", "1", "--seconds", "4", "--aircraft", "c172", "--pattern", "circuit"},
+                                     dir, 120s);
+  ASSERT_FALSE(r.timed_out);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("circuits: 0 of 1 landed and stopped; at the end: 1 take-off roll"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("errors: 0"), std::string::npos) << r.out;
+  auto code = server->Stop();
+  ASSERT_TRUE(code) << code.error();
+  EXPECT_EQ(*code, 0) << server->Log();
+}
+
 TEST(BotUsage, BadUsageExitsTwo) {
   const auto dir = sortie::testing::UniqueTestDirectory(::testing::TempDir(), "bot-usage");
   const std::vector<std::vector<std::string>> cases = {
@@ -159,6 +192,9 @@ TEST(BotUsage, BadUsageExitsTwo) {
       {"--count", "1", "--seconds", "1", "--server", "host:0"},
       {"--count", "1", "--seconds", "1", "--callsign-prefix", "AVERYLONGPREFIX"},
       {"--count", "1", "--seconds", "1", "--bogus"},
+      {"--count", "1", "--seconds", "1", "--aircraft", "f16", "--pattern", "circuit"},  // no landing gear
+      {"--count", "1", "--seconds", "1", "--aircraft", "c172", "--pattern", "strafe"},  // no gun
+      {"--count", "1", "--seconds", "1", "--aircraft", "glider"},
   };
   for (const auto& args : cases) {
     std::vector<std::string> argv = {SORTIE_BOT_PATH};

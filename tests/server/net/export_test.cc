@@ -23,6 +23,8 @@
 #include "tests/support/acmi_reader.h"
 #include "tests/support/server_process.h"
 #include "tests/support/test_assets.h"
+#include "tests/support/test_world.h"
+#include "shared/vehicle/f16/f16_vehicle.h"
 
 namespace sortie::server {
 namespace {
@@ -52,7 +54,13 @@ class RecordedSession : public ::testing::Test {
     ASSERT_TRUE(store.has_value()) << store.error().message;
     db::Recorder recorder(std::move(*store), {});
     RecorderLog log(recorder);
-    Simulation sim(testing::TestAssets(), log, {});
+    std::mutex trimmed_mutex;
+    std::vector<Inbound> trimmed;
+    TrimWorker trims([&](Inbound done) {
+      std::lock_guard lock(trimmed_mutex);
+      trimmed.push_back(std::move(done));
+    });
+    Simulation sim(testing::TestAssets(), log, trims, {});
     std::uint64_t loop_tick = 1;
     const auto request = [&](ConnectionId from, decltype(Inbound::body) body) {
       sim.Handle({from, 1, std::move(body)});
@@ -67,10 +75,8 @@ class RecordedSession : public ::testing::Test {
     create.config.origin = {22.99, 120.21, 10.0};
     create.config.join_code = "424242";
     create.origin = *geodesy::RangeOrigin::Make(create.config.origin);
-    aircraft::F16TrimRequest trim;
-    trim.airspeed_mps = 180.0;
-    trim.altitude_m = 500.0;
-    create.spawn_trim = *aircraft::TrimF16(testing::TestAssets().F16(), trim);
+    create.terrain = {&testing::FlatTerrain(10.0), nullptr};
+    create.spawn = testing::TestSpawn(180.0, 500.0);
     request(kInstructor, std::move(create));
     session_ = 1;
     const auto place = [&](const char* mesh, double north, double east, const char* label) {
@@ -83,7 +89,7 @@ class RecordedSession : public ::testing::Test {
       p->set_count(1);
       p->set_heading_deg(17.0);
       p->set_label(label);
-      request(kInstructor, CommandRequest{session_, c, {}});
+      request(kInstructor, CommandRequest{session_, c});
     };
     place("truck", 4500, 0, "truck, north\\east");  // a comma and a backslash to escape
     place("tank", 9000, 3000, "tank-2");
@@ -91,13 +97,15 @@ class RecordedSession : public ::testing::Test {
     v1::InstructorCommand start;
     start.set_session_id(session_);
     start.mutable_start();
-    request(kInstructor, CommandRequest{session_, start, {}});
+    request(kInstructor, CommandRequest{session_, start});
 
     // The strafing pilot the bots fly, at a station's 100 Hz, until the truck is gone.
     const range::World& world = sim.FindSessionForTest(session_)->GetWorld();
     ASSERT_EQ(world.AircraftList().size(), 1u);
     aircraft_ = world.AircraftList().front().id;  // after the targets' ids
-    bot::StrafePilot pilot(testing::TestAssets().F16Gun(), testing::TestAssets().F16Ballistics());
+    const auto& f16 = testing::TestAssets().Vehicles().Get<vehicle::F16Vehicle>();
+    bot::StrafePilot pilot(testing::TestAssets().RoundGun(), testing::TestAssets().RoundBallistics(),
+                           bot::RateStick(vehicle::F16Vehicle::RateShaping(f16, control::ControlMode::kNormal)));
     std::uint32_t sequence = 0;
     std::uint64_t destroyed_tick = 0;
     for (int tick = 0; tick < 120'000; ++tick) {
@@ -108,7 +116,7 @@ class RecordedSession : public ::testing::Test {
         const bot::StrafeCommand c = pilot.Next(world.Sample(*world.Find(aircraft_)), seen, 0.01);
         range::PilotInput in;
         in.sequence = ++sequence;
-        in.stick = c.stick;
+        in.controls.stick = c.stick;
         in.trigger = c.trigger;
         sim.Handle({kTrainee, 0, InputRequest{in}});
       }
@@ -135,7 +143,7 @@ class RecordedSession : public ::testing::Test {
     v1::InstructorCommand end;
     end.set_session_id(session_);
     end.mutable_end();
-    request(kInstructor, CommandRequest{session_, end, {}});
+    request(kInstructor, CommandRequest{session_, end});
     recorder.Flush();
   }
 

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <fstream>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <optional>
@@ -18,6 +19,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <GeographicLib/UTMUPS.hpp>
 
 #include "db/store.h"
 #include "server/net/asio.h"
@@ -770,6 +773,163 @@ TEST_F(ServerTest, BotsStrafingRandomTargetsAreScoredAndRecorded) {
   std::cout << "strafing bots: " << stored_rounds << " rounds, " << stored_hits << " hits, " << stored_kills
             << " kills; observer saw " << seen[v1::EVENT_TYPE_ROUND_FIRED] << " round_fired events\n"
             << run.out;
+}
+
+
+// ---- The range's terrain and weather
+
+// A server configuration whose [range] takes `dem` (with `runway_north_m` for runway
+// "27"'s threshold, or no runway if NaN), the origin at the synthetic DEM's centre
+// (tests/data/terrain/README.md), written into `dir`.
+std::filesystem::path RangeConfig(const std::filesystem::path& dir, const std::string& dem,
+                                  double runway_north_m = std::numeric_limits<double>::quiet_NaN()) {
+  double lat = 0.0, lon = 0.0;
+  GeographicLib::UTMUPS::Reverse(11, true, 640000.0, 4000000.0, lat, lon);
+  char origin[160];
+  std::snprintf(origin, sizeof origin, "[origin]\nlatitude_deg = %.10f\nlongitude_deg = %.10f\naltitude_m = 200.0\n",
+                lat, lon);
+  const std::filesystem::path file = dir / "range.toml";
+  std::ofstream out(file);
+  out << origin << "\n[range]\ndem = \"" << dem << "\"\ngrid_spacing_m = 50.0\nradius_m = 5000.0\n";
+  if (!std::isnan(runway_north_m))
+    out << "\n[[range.runway]]\nname = \"27\"\nthreshold_north_m = " << runway_north_m
+        << "\nthreshold_east_m = 1000.0\nheading_deg = 270.0\nlength_m = 2000.0\nwidth_m = 45.0\n";
+  return file;
+}
+
+testing::ProcessResult RunWithConfig(const std::filesystem::path& dir, const std::filesystem::path& config) {
+  return testing::RunProcess({SORTIE_SERVER_PATH, "--port", "0", "--db", (dir / "sortie.db").string(), "--config",
+                              config.string()},
+                             dir, std::chrono::seconds(60));
+}
+
+const std::string kSyntheticDem = std::string(SORTIE_TERRAIN_DATA_DIR) + "/synthetic-utm11.tif";
+
+TEST(ServerStart, ARangeDemThatDoesNotExistIsAConfigurationErrorNamingIt) {
+  const auto dir = testing::UniqueTestDirectory(::testing::TempDir(), "server-no-dem");
+  const auto run = RunWithConfig(dir, RangeConfig(dir, "terrain/missing-range.tif"));
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  // Relative to the configuration file, so named with its directory.
+  EXPECT_THAT(run.out + run.err, HasSubstr((dir / "terrain" / "missing-range.tif").string()));
+  EXPECT_THAT(run.out + run.err, HasSubstr("range terrain"));
+}
+
+TEST(ServerStart, ARangeDemThatDoesNotParseIsAConfigurationErrorNamingIt) {
+  const auto dir = testing::UniqueTestDirectory(::testing::TempDir(), "server-bad-dem");
+  std::ofstream(dir / "garbage.tif") << "II*\0 this is not a GeoTIFF, whatever its name says\n";
+  const auto run = RunWithConfig(dir, RangeConfig(dir, "garbage.tif"));
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  EXPECT_THAT(run.out + run.err, HasSubstr((dir / "garbage.tif").string()));
+}
+
+TEST(ServerStart, ARunwayOffTheDemIsAConfigurationErrorNamingTheRunway) {
+  const auto dir = testing::UniqueTestDirectory(::testing::TempDir(), "server-runway-off-dem");
+  // The grid is 5 km about the origin; the threshold 50 km north of it.
+  const auto run = RunWithConfig(dir, RangeConfig(dir, kSyntheticDem, 50'000.0));
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  EXPECT_THAT(run.out + run.err, HasSubstr("runway 27"));
+  EXPECT_THAT(run.out + run.err, HasSubstr("synthetic-utm11.tif"));
+}
+
+TEST(ServerStart, TheRangeDemLoadsAndSessionsAtTheOriginFlyOverIt) {
+  // The control for the three above: the same configuration with the runway on the
+  // valley floor starts, and a session at the range's origin names the DEM's terrain.
+  const auto dir = testing::UniqueTestDirectory(::testing::TempDir(), "server-dem");
+  testing::ServerOptions options;
+  options.binary = SORTIE_SERVER_PATH;
+  options.directory = dir;
+  options.extra_args = {"--config", RangeConfig(dir, kSyntheticDem, -1000.0).string()};
+  auto server = testing::ServerProcess::Start(options);
+  ASSERT_TRUE(server.has_value()) << server.error();
+  EXPECT_THAT(server->Log(), HasSubstr("range terrain 'synthetic-utm11.tif': 201 x 201 samples"));
+  RawClient instructor(server->Port());
+  ASSERT_TRUE(instructor.Hello(v1::ROLE_INSTRUCTOR, server->Token()).has_welcome());
+  const v1::ServerMessage created = instructor.Request(CreateSessionMessage("555555"));
+  ASSERT_TRUE(created.has_session_info()) << created.DebugString();
+  const v1::TerrainInfo& terrain = created.session_info().terrain();
+  EXPECT_EQ(terrain.name(), "synthetic-utm11.tif");
+  EXPECT_NE(terrain.checksum(), 0u);
+  ASSERT_EQ(terrain.runways_size(), 1);
+  EXPECT_EQ(terrain.runways(0).name(), "27");
+  EXPECT_NEAR(terrain.runways(0).elevation_m(), 200.0, 0.01);  // the valley floor, from the DEM
+  ASSERT_EQ(server->Stop().value_or(-1), 0) << server->Log();
+}
+
+v1::Weather WeatherMessage(double wind_mps, double from_deg, v1::Turbulence turbulence, std::uint64_t seed) {
+  v1::Weather w;
+  w.set_wind_speed_mps(wind_mps);
+  w.set_wind_from_deg(from_deg);
+  w.set_turbulence(turbulence);
+  w.set_seed(seed);
+  return w;
+}
+
+TEST_F(ServerTest, BadWeatherIsRefusedNamingTheFieldWhileOthersFlyOnAndGoodWeatherIsAnnounced) {
+  std::uint32_t healthy_entity = 0;
+  auto healthy = Trainee("HEALTHY", &healthy_entity);
+  std::uint32_t sequence = 0;
+  std::uint64_t last_tick = 0;
+  const auto still_served = [&] {
+    healthy->Send(Input(++sequence, 0.1f));
+    const auto s = healthy->NextSnapshot();
+    ASSERT_TRUE(s.has_value());
+    EXPECT_GT(s->tick(), last_tick);
+    last_tick = s->tick();
+  };
+  still_served();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double kt500 = 500.0 * 1852.0 / 3600.0;
+  const auto refused = [&](const v1::ClientMessage& m, const std::string& field, const std::string& value) {
+    const v1::ServerMessage reply = instructor_->Request(m);
+    ASSERT_TRUE(reply.has_error()) << reply.DebugString();
+    EXPECT_EQ(reply.error().code(), v1::ERROR_CODE_INVALID_ARGUMENT) << reply.error().message();
+    EXPECT_THAT(reply.error().message(), HasSubstr(field));
+    EXPECT_THAT(reply.error().message(), HasSubstr(value));
+    EXPECT_FALSE(reply.error().fatal());
+    still_served();
+  };
+  const auto set_weather = [&](const v1::Weather& w) {
+    v1::ClientMessage m;
+    m.mutable_instructor_command()->set_session_id(session_);
+    *m.mutable_instructor_command()->mutable_set_weather() = w;
+    return m;
+  };
+  const auto create_with = [&](const v1::Weather& w) {
+    v1::ClientMessage m = CreateSessionMessage("888888");
+    *m.mutable_create_session()->mutable_weather() = w;
+    return m;
+  };
+  refused(set_weather(WeatherMessage(nan, 250, v1::TURBULENCE_NONE, 1)), "SetWeather.wind_speed_mps", "nan");
+  refused(set_weather(WeatherMessage(kt500, 250, v1::TURBULENCE_NONE, 1)), "SetWeather.wind_speed_mps", "(500 kt)");
+  refused(set_weather(WeatherMessage(5, nan, v1::TURBULENCE_NONE, 1)), "SetWeather.wind_from_deg", "nan");
+  refused(set_weather(WeatherMessage(5, 400, v1::TURBULENCE_NONE, 1)), "SetWeather.wind_from_deg", "400 deg");
+  refused(set_weather(WeatherMessage(5, 250, static_cast<v1::Turbulence>(42), 1)), "SetWeather.turbulence", "42");
+  refused(create_with(WeatherMessage(nan, 250, v1::TURBULENCE_NONE, 1)), "CreateSession.weather.wind_speed_mps",
+          "nan");
+  refused(create_with(WeatherMessage(kt500, 250, v1::TURBULENCE_MODERATE, 1)),
+          "CreateSession.weather.wind_speed_mps", "(500 kt)");
+
+  // A good one is acknowledged and every member is told.
+  const v1::ServerMessage ack =
+      instructor_->Request(set_weather(WeatherMessage(15.0 * 1852.0 / 3600.0, 250, v1::TURBULENCE_MODERATE, 4242)));
+  ASSERT_TRUE(ack.has_ack()) << ack.DebugString();
+  std::optional<v1::Event> announced;
+  for (int i = 0; i < 500 && !announced; ++i) {
+    const auto m = healthy->NextWhere([](const v1::ServerMessage& r) { return r.has_events(); });
+    ASSERT_TRUE(m.has_value()) << "no event batch";
+    for (const v1::Event& e : m->events().events())
+      if (e.type() == v1::EVENT_TYPE_WEATHER) announced = e;
+  }
+  ASSERT_TRUE(announced.has_value());
+  EXPECT_EQ(announced->text(), "weather: wind from 250 deg at 7.7 m/s, turbulence moderate, seed 4242");
+  EXPECT_GE(announced->tick(), ack.ack().tick());
+  still_served();
+  // The session flies on in its new weather: the healthy aircraft is still there.
+  const auto s = healthy->NextSnapshot();
+  ASSERT_TRUE(s.has_value());
+  bool present = false;
+  for (const auto& e : s->entities()) present = present || e.entity_id() == healthy_entity;
+  EXPECT_TRUE(present);
 }
 
 }  // namespace

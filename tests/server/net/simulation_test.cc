@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/test_assets.h"
+#include "tests/support/test_world.h"
 
 #include "shared/wire/entity_codec.h"
 #include "shared/wire/framing.h"
@@ -18,7 +19,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const aircraft::F16Model& Model() { return testing::TestAssets().F16(); }
 
 // Keeps everything the simulation reports.
 struct MemoryLog : SessionLog {
@@ -60,7 +60,13 @@ class SimulationTest : public ::testing::Test {
   void SetUp() override {
     SimulationOptions options;
     options.reconnect_grace_ticks = 2000;
-    sim_ = std::make_unique<Simulation>(testing::TestAssets(), log_, options);
+    // Trims come back through the same inbound path as everything else: the test feeds
+    // what the worker delivers into Handle (TickAndCollect).
+    trims_ = std::make_unique<TrimWorker>([this](Inbound done) {
+      std::lock_guard lock(trimmed_mutex_);
+      trimmed_.push_back(std::move(done));
+    });
+    sim_ = std::make_unique<Simulation>(testing::TestAssets(), log_, *trims_, options);
     Open(kInstructor, v1::ROLE_INSTRUCTOR, "ctl");
     Open(kTrainee, v1::ROLE_TRAINEE, "station-1");
     Open(kObserver, v1::ROLE_OBSERVER, "tv");
@@ -76,6 +82,11 @@ class SimulationTest : public ::testing::Test {
   }
 
   std::vector<v1::ServerMessage> TickAndCollect(ConnectionId to) {
+    {
+      std::lock_guard lock(trimmed_mutex_);
+      for (Inbound& done : trimmed_) sim_->Handle(std::move(done));
+      trimmed_.clear();
+    }
     sim_->Tick(loop_tick_++);
     last_ = sim_->TakeOutbound();
     std::vector<v1::ServerMessage> replies;
@@ -90,10 +101,8 @@ class SimulationTest : public ::testing::Test {
     request.config.origin = {22.99, 120.21, 10.0};
     request.config.join_code = "424242";
     request.origin = *geodesy::RangeOrigin::Make(request.config.origin);
-    aircraft::F16TrimRequest trim;
-    trim.airspeed_mps = 160.0;
-    trim.altitude_m = 3000.0;
-    request.spawn_trim = *aircraft::TrimF16(Model(), trim);
+    request.terrain = {&testing::FlatTerrain(10.0), nullptr};
+    request.spawn = testing::TestSpawn();
     const auto replies = Request(kInstructor, std::move(request));
     EXPECT_EQ(replies.size(), 1u);
     EXPECT_EQ(replies.at(0).session_info().join_code(), "424242");
@@ -103,13 +112,17 @@ class SimulationTest : public ::testing::Test {
 
   v1::ServerMessage Command(ConnectionId from, range::SessionId session, v1::InstructorCommand command) {
     command.set_session_id(session);
-    const auto replies = Request(from, CommandRequest{session, command, {}});
+    const auto replies = Request(from, CommandRequest{session, command});
     EXPECT_EQ(replies.size(), 1u);
     return replies.empty() ? v1::ServerMessage{} : replies.front();
   }
 
   MemoryLog log_;
+  std::mutex trimmed_mutex_;
+  std::vector<Inbound> trimmed_;  // guarded by trimmed_mutex_
   std::unique_ptr<Simulation> sim_;
+  // After the simulation: destroyed first, so no trim runs against a session gone.
+  std::unique_ptr<TrimWorker> trims_;
   std::uint64_t loop_tick_ = 1;
   Outbound last_;
 };
@@ -176,7 +189,7 @@ TEST_F(SimulationTest, SnapshotsCarryEveryAircraftAndTheAppliedInput) {
   Command(kInstructor, sid, start);
   range::PilotInput input;
   input.sequence = 17;
-  input.stick = {0.2, 0.0, 0.0, 0.5};
+  input.controls.stick = {0.2, 0.0, 0.0, 0.5};
   sim_->Handle({kTrainee, 0, InputRequest{input}});
   // Run until a snapshot is published after the input.
   v1::Snapshot snapshot;

@@ -21,6 +21,8 @@
 #include "tests/shared/geometry/test_shapes.h"
 #include "tests/support/server_process.h"
 #include "tests/support/test_assets.h"
+#include "tests/support/test_world.h"
+#include "shared/vehicle/f16/f16_vehicle.h"
 
 namespace sortie::range {
 namespace {
@@ -28,7 +30,7 @@ namespace {
 using ::testing::HasSubstr;
 using math::Vec3;
 
-const weapons::GunType& Gun() { return testing::TestAssets().F16Gun(); }
+const weapons::GunType& Gun() { return testing::TestAssets().RoundGun(); }
 
 // ---------------------------------------------------------------------------------
 // The firing schedule.
@@ -141,7 +143,7 @@ TEST(WeaponsPhase, ARoundHitsTheNearFaceOnceAndIsRetired) {
   int steps = 0, hits = 0;
   RoundHit hit;
   for (; steps < 200 && phase.RoundsInFlight() > 0; ++steps) {
-    phase.Step(targets, -100000.0, r);
+    phase.Step(targets, testing::FlatTerrain(-500.0), r);
     hits += static_cast<int>(r.hits.size());
     if (!r.hits.empty()) hit = r.hits[0];
   }
@@ -163,7 +165,7 @@ TEST(WeaponsPhase, TheEarliestHitAlongTheSegmentWins) {
   ASSERT_TRUE(phase.AddRound(1, 1, Vec3(-2.5, 0, -500), Vec3(2000, 0, 0), 1.0));
   const std::vector<Hittable> targets{Static(2, Box(), Vec3(4.5, 0, -500)), Static(3, Box(), Vec3(0, 0, -500))};
   WeaponsStepResult r;
-  phase.Step(targets, -100000.0, r);
+  phase.Step(targets, testing::FlatTerrain(-500.0), r);
   ASSERT_EQ(r.hits.size(), 1u);
   EXPECT_EQ(r.hits[0].target, 3u);
 }
@@ -179,7 +181,7 @@ TEST(WeaponsPhase, TheGroundStopsARoundBeforeATargetBehindIt) {
   WeaponsStepResult r;
   std::vector<RoundImpact> impacts;
   for (int i = 0; i < 1000 && phase.RoundsInFlight() > 0; ++i) {
-    phase.Step(targets, 10.0, r);
+    phase.Step(targets, testing::FlatTerrain(10.0), r);
     EXPECT_TRUE(r.hits.empty());
     impacts.insert(impacts.end(), r.impacts.begin(), r.impacts.end());
   }
@@ -199,7 +201,7 @@ TEST(WeaponsPhase, ARoundThatHitsNothingExpiresAtItsMaximumTimeOfFlight) {
   int steps = 0;
   std::vector<RoundExpiry> expired;
   while (phase.RoundsInFlight() > 0 && steps < 20000) {
-    phase.Step({}, 0.0, r);
+    phase.Step({}, testing::FlatTerrain(0.0), r);
     ++steps;
     expired.insert(expired.end(), r.expired.begin(), r.expired.end());
   }
@@ -218,7 +220,7 @@ TEST(WeaponsPhase, ARoundNeverHitsItsShooterWhileLeavingTheMuzzle) {
   ASSERT_TRUE(phase.AddRound(2, 2, Vec3(1.5, 0, -500), Vec3(1040, 0, 0), 1.0));
   const std::vector<Hittable> shooter{Static(1, Box(), Vec3(0, 0, -500))};
   WeaponsStepResult r;
-  phase.Step(shooter, -100000.0, r);
+  phase.Step(shooter, testing::FlatTerrain(-500.0), r);
   ASSERT_EQ(r.hits.size(), 1u);
   EXPECT_EQ(r.hits[0].round, 2u);
   EXPECT_EQ(r.hits[0].target, 1u);
@@ -230,9 +232,9 @@ TEST(WeaponsPhase, ANewRoundFliesOnlyThePartOfTheStepAfterItLeft) {
   WeaponsPhase phase(vacuum, Gun(), 1e-3);
   ASSERT_TRUE(phase.AddRound(1, 1, Vec3(0, 0, -500), Vec3(1000, 0, 0), 0.25));
   WeaponsStepResult r;
-  phase.Step({}, -100000.0, r);
+  phase.Step({}, testing::FlatTerrain(-500.0), r);
   EXPECT_NEAR(phase.Position(0).x(), 0.25, 1e-12);
-  phase.Step({}, -100000.0, r);
+  phase.Step({}, testing::FlatTerrain(-500.0), r);
   EXPECT_NEAR(phase.Position(0).x(), 1.25, 1e-12);
 }
 
@@ -275,7 +277,7 @@ TEST(WeaponsPhase, NoTunnellingThroughAThinPlateAtClosingSpeed) {
     for (int step = 0; step < 100 && !hit && phase.RoundsInFlight() > 0; ++step) {
       plate.position0 = Vec3(0, 0, -500) + plate_velocity * (step * 1e-3);
       plate.position1 = Vec3(0, 0, -500) + plate_velocity * ((step + 1) * 1e-3);
-      phase.Step({plate}, -100000.0, r);
+      phase.Step({plate}, testing::FlatTerrain(-500.0), r);
       if (r.hits.empty()) continue;
       hit = true;
       EXPECT_NEAR(r.hits[0].point_local.x(), -0.05, 1e-6) << "case " << c;  // the near face
@@ -300,7 +302,7 @@ TEST(WeaponsPhase, AMovingRotatingTargetIsHitWhereTheGeometrySays) {
   const auto pose = [&](double t) {
     Hittable h;
     h.position1 = Vec3(0, -25.0 + v_target * t, -300);
-    h.rotation1 = TargetRotation(omega * t);
+    h.rotation1 = TargetRotation({Vec3::Zero(), omega * t});
     return h;
   };
   WeaponsStepResult r;
@@ -313,7 +315,7 @@ TEST(WeaponsPhase, AMovingRotatingTargetIsHitWhereTheGeometrySays) {
     h.rotation0 = a.rotation1;
     h.position1 = b.position1;
     h.rotation1 = b.rotation1;
-    phase.Step({h}, -100000.0, r);
+    phase.Step({h}, testing::FlatTerrain(-500.0), r);
     if (!r.hits.empty()) hit = r.hits[0];
   }
   ASSERT_TRUE(hit.has_value());
@@ -344,8 +346,8 @@ TEST(WeaponsPhase, ARoundPassingJustBehindAMovingTargetMisses) {
     Hittable h = Static(3, Box(), Vec3::Zero());
     h.position0 = Vec3(0, -25.0 + v_target * step * 1e-3, -300);
     h.position1 = Vec3(0, -25.0 + v_target * (step + 1) * 1e-3, -300);
-    h.rotation0 = h.rotation1 = TargetRotation(heading);
-    phase.Step({h}, -100000.0, r);
+    h.rotation0 = h.rotation1 = TargetRotation({Vec3::Zero(), heading});
+    phase.Step({h}, testing::FlatTerrain(-500.0), r);
     EXPECT_TRUE(r.hits.empty()) << "step " << step;
   }
 }
@@ -359,7 +361,7 @@ TEST(RangeAssets, ShipsTheTargetsAndTheF16sCollisionMesh) {
     EXPECT_TRUE(assets.FindMesh(name).has_value()) << name;
   EXPECT_TRUE((*assets.FindMesh("truck"))->on_ground);
   EXPECT_FALSE((*assets.FindMesh("banner"))->on_ground);
-  EXPECT_GT(assets.F16CollisionMesh().radius_m, 7.0);  // half an F-16's 15 m length, at least
+  EXPECT_GT(assets.CollisionMesh(vehicle::kVehicleIndex<vehicle::F16Vehicle>).radius_m, 7.0);  // half an F-16's 15 m length, at least
   EXPECT_THAT(assets.FindMesh("bunker").error().message, HasSubstr("truck"));
 }
 
@@ -387,20 +389,19 @@ TEST(RangeAssets, ARangesOwnMeshesLoadAndAMalformedOneIsNamed) {
   EXPECT_FALSE(RangeAssets::Load(dir / "missing").has_value());
 }
 
-aircraft::F16Trim Trim(double airspeed_mps, double altitude_m) {
-  aircraft::F16TrimRequest r;
-  r.airspeed_mps = airspeed_mps;
-  r.altitude_m = altitude_m;
-  return *aircraft::TrimF16(testing::TestAssets().F16(), r);
-}
+// F-16s at 180 m/s and 500 m.
+const SpawnPlan& LowSpawn() { return testing::TestSpawn(180.0, 500.0); }
+double LowThrottle() { return vehicle::Get<vehicle::F16Vehicle>(LowSpawn()).trim->throttle; }
 
-const aircraft::F16Trim& LowTrim() {
-  static const aircraft::F16Trim trim = Trim(180.0, 500.0);
-  return trim;
+World LowWorld(WorldConfig config = testing::TestWorldConfig()) { return World(testing::TestAssets(), config, LowSpawn()); }
+WorldConfig WithTimeout(Tick ticks) {
+  WorldConfig c = testing::TestWorldConfig();
+  c.input_timeout_ticks = ticks;
+  return c;
 }
 
 TEST(TargetPlacement, BadRequestsAreRefusedNamingTheField) {
-  World world(testing::TestAssets(), {}, LowTrim());
+  World world = LowWorld();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   TargetPlacement p;
   p.mesh = "banner";
@@ -430,7 +431,7 @@ TEST(TargetPlacement, BadRequestsAreRefusedNamingTheField) {
 
 TEST(TargetPlacement, RandomPlacementIsInsideTheRadiusClearAndRepeatable) {
   const auto place = [](std::uint64_t seed) {
-    World world(testing::TestAssets(), {.ground_altitude_m = 12.0}, LowTrim());
+    World world = LowWorld(testing::TestWorldConfig(testing::FlatTerrain(12.0)));
     TargetPlacement p;
     p.mesh = "tank";
     p.position_ned_m = Vec3(5000, 1000, -3000);  // down is ignored for a ground vehicle
@@ -454,7 +455,7 @@ TEST(TargetPlacement, RandomPlacementIsInsideTheRadiusClearAndRepeatable) {
 }
 
 TEST(TargetPlacement, AMovingTargetFollowsItsPath) {
-  World world(testing::TestAssets(), {}, LowTrim());
+  World world = LowWorld();
   TargetPlacement p;
   p.mesh = "truck";
   p.position_ned_m = Vec3(1000, 0, 0);
@@ -482,13 +483,13 @@ std::size_t Count(const std::vector<Event>& events, EventType type) {
 PilotInput TriggerHeld() {
   PilotInput in;
   in.sequence = 1;
-  in.stick.throttle = LowTrim().controls.throttle;
+  in.controls.stick.throttle = LowThrottle();
   in.trigger = true;
   return in;
 }
 
 TEST(WorldGunnery, AFrozenAircraftsTriggerFiresNothing) {
-  World world(testing::TestAssets(), {}, LowTrim());
+  World world = LowWorld();
   const EntityId id = *world.AddAircraft("VIPER1");
   ASSERT_TRUE(world.SetFrozen(id, true));
   ASSERT_TRUE(world.SubmitInput(id, TriggerHeld()));
@@ -501,7 +502,7 @@ TEST(WorldGunnery, AFrozenAircraftsTriggerFiresNothing) {
 }
 
 TEST(WorldGunnery, EmptyingTheGunIsToldOnceAndItsRoundsExpire) {
-  World world(testing::TestAssets(), {.input_timeout_ticks = 100000}, LowTrim());
+  World world = LowWorld(WithTimeout(100000));
   const EntityId id = *world.AddAircraft("VIPER1");
   ASSERT_TRUE(world.SubmitInput(id, TriggerHeld()));
   std::vector<Event> events;
@@ -521,7 +522,7 @@ TEST(WorldGunnery, EmptyingTheGunIsToldOnceAndItsRoundsExpire) {
 }
 
 TEST(WorldGunnery, AStaleInputReleasesTheTrigger) {
-  World world(testing::TestAssets(), {.input_timeout_ticks = 100}, LowTrim());
+  World world = LowWorld(WithTimeout(100));
   const EntityId id = *world.AddAircraft("VIPER1");
   ASSERT_TRUE(world.SubmitInput(id, TriggerHeld()));
   for (int i = 0; i < 1000; ++i) world.Step();
@@ -536,7 +537,7 @@ TEST(WorldGunnery, AStaleInputReleasesTheTrigger) {
 // sight and fires bursts; the thirtieth hit destroys the truck.
 
 TEST(WorldGunnery, AShallowDiveStrafingRunDestroysATruckOnTheThirtiethHit) {
-  World world(testing::TestAssets(), {}, LowTrim());
+  World world = LowWorld();
   const EntityId shooter = *world.AddAircraft("VIPER1");
   TargetPlacement p;
   p.mesh = "truck";
@@ -544,9 +545,11 @@ TEST(WorldGunnery, AShallowDiveStrafingRunDestroysATruckOnTheThirtiethHit) {
   p.heading_rad = 0.3;
   const EntityId truck = world.PlaceTargets(p, 1)->front();
   const Target placed = *world.FindTarget(truck);
-  const math::Mat3 truck_rotation = TargetRotation(placed.pose.heading_rad);
+  const math::Mat3 truck_rotation = TargetRotation(placed.pose);
 
-  bot::StrafePilot pilot(testing::TestAssets().F16Gun(), testing::TestAssets().F16Ballistics());
+  const auto& f16 = testing::TestAssets().Vehicles().Get<vehicle::F16Vehicle>();
+  bot::StrafePilot pilot(testing::TestAssets().RoundGun(), testing::TestAssets().RoundBallistics(),
+                         bot::RateStick(vehicle::F16Vehicle::RateShaping(f16, control::ControlMode::kNormal)));
   std::vector<Event> events;
   std::uint32_t sequence = 0;
   Tick destroyed_at = 0;
@@ -558,7 +561,7 @@ TEST(WorldGunnery, AShallowDiveStrafingRunDestroysATruckOnTheThirtiethHit) {
       const bot::StrafeCommand c = pilot.Next(world.Sample(*world.Find(shooter)), seen, 0.01);
       PilotInput in;
       in.sequence = ++sequence;
-      in.stick = c.stick;
+      in.controls.stick = c.stick;
       in.trigger = c.trigger;
       ASSERT_TRUE(world.SubmitInput(shooter, in));
     }

@@ -4,11 +4,10 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/test_assets.h"
+#include "tests/support/test_world.h"
 
 namespace sortie::range {
 namespace {
-
-const aircraft::F16Model& Model() { return testing::TestAssets().F16(); }
 
 RangeSession MakeSession(std::uint32_t snapshot_rate, std::uint32_t sample_rate = 50) {
   SessionConfig config;
@@ -16,10 +15,8 @@ RangeSession MakeSession(std::uint32_t snapshot_rate, std::uint32_t sample_rate 
   config.origin = {22.99, 120.21, 10.0};
   config.snapshot_rate_hz = snapshot_rate;
   config.sample_rate_hz = sample_rate;
-  aircraft::F16TrimRequest r;
-  r.airspeed_mps = 160.0;
-  r.altitude_m = 3000.0;
-  return RangeSession(1, config, *geodesy::RangeOrigin::Make(config.origin), testing::TestAssets(), *aircraft::TrimF16(Model(), r));
+  return RangeSession(1, config, *geodesy::RangeOrigin::Make(config.origin), testing::TestAssets(),
+                      SessionTerrain{&testing::FlatTerrain(10.0), nullptr}, testing::TestSpawn());
 }
 
 TEST(RangeSession, StateMachineAllowsOnlyItsTransitions) {

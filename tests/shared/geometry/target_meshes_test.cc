@@ -61,6 +61,11 @@ const Expected kExpected[] = {
     // wing-tip launchers (31 ft), 4.9 m from the fin's tip to the wheels (16 ft,
     // 4.88 m); origin at the c.g., 40 % of the length (6.0 m) aft of the nose.
     {"f16", Vec3(-9.0, -4.725, -2.9), Vec3(6.0, 4.725, 2.0)},
+    // Cessna 172: 8.25 m from the spinner to the tail (published 8.28 m), 11.0 m span
+    // (36 ft 1 in); origin at the c172p data's c.g., 2.05 m aft of the spinner; from the
+    // fin's tip (1.6 m up) to the nose tyre (1.42 m down): 3.0 m, the published 2.72 m
+    // being the height standing on compressed gear.
+    {"c172", Vec3(-6.2, -5.5, -1.6), Vec3(2.05, 5.5, 1.42)},
 };
 
 TriangleMesh Load(std::string_view name) {
@@ -71,7 +76,7 @@ TriangleMesh Load(std::string_view name) {
 
 TEST(TargetMeshesTest, NamesAreFixedAndEveryOneHasAnEmbeddedFile) {
   std::vector<std::string> names(TargetMeshNames().begin(), TargetMeshNames().end());
-  EXPECT_THAT(names, ElementsAre("truck", "tank", "container", "banner", "drone", "f16"));
+  EXPECT_THAT(names, ElementsAre("truck", "tank", "container", "banner", "drone", "f16", "c172"));
   for (const std::string& name : names) {
     const auto files = EmbeddedTargetMeshFiles();
     EXPECT_EQ(std::count_if(files.begin(), files.end(),
@@ -111,6 +116,7 @@ TEST(TargetMeshesTest, DimensionsAreTheDeclaredOnes) {
   EXPECT_NEAR(Load("container").Bounds().Extent().z(), 2.591, kDimensionTolerance);
   EXPECT_NEAR(Load("tank").Bounds().Extent().x(), 9.53, kDimensionTolerance);
   EXPECT_NEAR(Load("f16").Bounds().Extent().y(), 9.45, kDimensionTolerance);
+  EXPECT_NEAR(Load("c172").Bounds().Extent().y(), 11.0, kDimensionTolerance);
   const TriangleMesh f16 = Load("f16");
   EXPECT_NEAR(f16.Bounds().max.x(), 0.4 * f16.Bounds().Extent().x(), kDimensionTolerance);
 }
@@ -250,7 +256,7 @@ TEST(TargetMeshesTest, UnknownNameFailsListingTheKnownOnes) {
     ASSERT_FALSE(mesh) << bad;
     EXPECT_THAT(mesh.error().message,
                 AllOf(HasSubstr("unknown target mesh '" + std::string(bad) + "'"),
-                      HasSubstr("truck, tank, container, banner, drone, f16")));
+                      HasSubstr("truck, tank, container, banner, drone, f16, c172")));
   }
 }
 

@@ -2,6 +2,7 @@
 // state list with the flight-control fields.
 #include "shared/aircraft/f16/f16_flight_control.h"
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -190,6 +191,71 @@ TEST(F16FlightControl, ClosedLoopStateRestoredFromTheListFliesOnIdentically) {
     ASSERT_TRUE(TickF16(Model(), d, restored));
   }
   EXPECT_EQ(IntegratedBytes(original), IntegratedBytes(restored));
+}
+
+// --- Wind.
+
+environment::Environment Wind(const math::Vec3& wind_ned_mps) {
+  environment::Environment env;
+  env.wind_ned_mps = wind_ned_mps;
+  return env;
+}
+
+std::vector<unsigned char> AllBytes(const F16State& s) {
+  std::vector<unsigned char> bytes;
+  VisitF16State(s, [&](std::string_view, const auto& field, FieldRole) {
+    const auto* p = reinterpret_cast<const unsigned char*>(&field);
+    bytes.insert(bytes.end(), p, p + sizeof field);
+  });
+  return bytes;
+}
+
+TEST(F16FlightControl, ZeroWindTickIsBitIdenticalToTheCalmAirTick) {
+  // Every field, derived ones included, over 3 s of stick rolls and pulls.
+  const Start start = TrimmedAt(600.0, 5000.0);
+  F16State calm = start.state, windy = start.state;
+  for (int i = 0; i < 3000; ++i) {
+    const control::StickInput stick{0.6 * std::sin(i * 0.003), 0.3 * std::cos(i * 0.002), 0.0, start.trim.throttle};
+    const F16Demand demand = *F16DemandFromStick(Model(), stick);
+    ASSERT_TRUE(TickF16(Model(), demand, calm));
+    ASSERT_TRUE(TickF16(Model(), demand, Wind(math::Vec3::Zero()), windy));
+  }
+  EXPECT_EQ(AllBytes(windy), AllBytes(calm));
+}
+
+TEST(F16FlightControl, HandsOffInASteadyWindTheTrimHoldsAndDrifts) {
+  // The closed loop sees the air-relative flight condition: hands off, the trim holds in
+  // a crosswind as in calm air (same bounds as HandsOffTrimmedFlightStaysTrimmed) and the
+  // aircraft drifts with the air.
+  const math::Vec3 wind(0.0, 30.0, 0.0);  // a 30 m/s crosswind from the west
+  F16TrimRequest request;
+  request.airspeed_mps = FeetToMetres(502.0);
+  request.altitude_m = FeetToMetres(10000.0);
+  request.wind_ned_mps = wind;
+  const F16Trim trim = *TrimF16(Model(), request);
+  F16State state = trim.state;
+  InitialiseF16FlightControl(Model(), trim.controls, state);
+  const F16Demand demand{math::Vec3::Zero(), trim.controls.throttle};
+  for (int i = 0; i < 10000; ++i) ASSERT_TRUE(TickF16(Model(), demand, Wind(wind), state));
+  const F16Evaluation e = EvaluateF16(Model(), state, trim.controls, Wind(wind));
+  EXPECT_NEAR(e.air.airspeed_mps, request.airspeed_mps, 1e-6);
+  EXPECT_NEAR(e.air.beta_rad, 0.0, 1e-9);
+  EXPECT_LT(state.body.omega_body_radps.norm(), 1e-9);
+  EXPECT_NEAR(state.surface_rad.x(), trim.controls.elevator_rad, 1e-9);
+  EXPECT_EQ(state.control_flags, 0u);
+  // Heading north at the airspeed, drifting east at the wind speed.
+  EXPECT_NEAR(state.body.position_ned_m.x(), 10.0 * request.airspeed_mps, 1e-5);
+  EXPECT_NEAR(state.body.position_ned_m.y(), 10.0 * wind.y(), 1e-5);
+}
+
+TEST(F16FlightControl, NonFiniteWindIsRejectedAndTheStateKept) {
+  const Start start = TrimmedAt(502.0, 10000.0);
+  F16State state = start.state;
+  const F16Demand demand{math::Vec3::Zero(), start.trim.throttle};
+  const auto result = TickF16(Model(), demand, Wind(math::Vec3(std::nan(""), 0.0, 0.0)), state);
+  ASSERT_FALSE(result.has_value());
+  EXPECT_EQ(result.error().field, "environment.wind_ned_mps");
+  EXPECT_EQ(AllBytes(state), AllBytes(start.state));
 }
 
 }  // namespace

@@ -194,5 +194,172 @@ TEST(F16Step, EngineFollowsThePublishedPowerLag) {
   EXPECT_NEAR(state.power_percent - p0, 0.1 * (60.0 - p0) * kStepSeconds, 1e-6);
 }
 
+// --- Wind.
+
+environment::Environment Wind(const math::Vec3& wind_ned_mps) {
+  environment::Environment env;
+  env.wind_ned_mps = wind_ned_mps;
+  return env;
+}
+
+std::vector<unsigned char> AllBytes(const F16State& s) {
+  std::vector<unsigned char> bytes;
+  VisitF16State(s, [&](std::string_view, const auto& field, FieldRole) {
+    const auto* p = reinterpret_cast<const unsigned char*>(&field);
+    bytes.insert(bytes.end(), p, p + sizeof field);
+  });
+  return bytes;
+}
+
+TEST(F16Step, ZeroWindIsBitIdenticalToCalmAir) {
+  // The wind-aware forms with a zero wind (of either sign) take the calm-air path.
+  const F16Trim trim = TrimAt(600.0, 5000.0);
+  F16State calm = trim.state, zero = trim.state, negative_zero = trim.state;
+  for (int i = 0; i < 3000; ++i) {
+    F16Controls u = trim.controls;
+    u.elevator_rad += DegToRad(2.0) * std::sin(i * 0.004);
+    u.aileron_rad = DegToRad(5.0) * std::sin(i * 0.011);
+    u.rudder_rad = DegToRad(3.0) * std::cos(i * 0.007);
+    ASSERT_TRUE(StepF16(ExactModel(), u, kStepSeconds, calm));
+    ASSERT_TRUE(StepF16(ExactModel(), u, kStepSeconds, Wind(math::Vec3::Zero()), zero));
+    ASSERT_TRUE(StepF16(ExactModel(), u, kStepSeconds, Wind(math::Vec3(-0.0, 0.0, -0.0)), negative_zero));
+  }
+  EXPECT_EQ(AllBytes(zero), AllBytes(calm));
+  EXPECT_EQ(AllBytes(negative_zero), AllBytes(calm));
+  const F16Evaluation a = EvaluateF16(ExactModel(), calm, trim.controls);
+  const F16Evaluation b = EvaluateF16(ExactModel(), calm, trim.controls, Wind(math::Vec3::Zero()));
+  EXPECT_EQ(a.rate.body.position_ned_mps, b.rate.body.position_ned_mps);
+  EXPECT_EQ(a.rate.body.velocity_body_mps2, b.rate.body.velocity_body_mps2);
+  EXPECT_EQ(a.rate.body.attitude_per_s, b.rate.body.attitude_per_s);
+  EXPECT_EQ(a.rate.body.omega_body_radps2, b.rate.body.omega_body_radps2);
+  EXPECT_EQ(a.rate.power_percent_per_s, b.rate.power_percent_per_s);
+  EXPECT_EQ(a.specific_force_body_mps2, b.specific_force_body_mps2);
+  EXPECT_EQ(a.air_data.dynamic_pressure_pa, b.air_data.dynamic_pressure_pa);
+}
+
+TEST(F16Step, AerodynamicsSeeTheAirRelativeVelocity) {
+  // An aircraft moving exactly with the air feels no airspeed at all, whatever its
+  // ground speed; and an aircraft at rest in a wind feels the wind.
+  const F16Trim trim = TrimAt(502.0, 1000.0);
+  const math::Vec3 v_ned = dynamics::NedFromBody(trim.state.body) * trim.state.body.velocity_body_mps;
+  const F16Evaluation with_the_air = EvaluateF16(ExactModel(), trim.state, trim.controls, Wind(v_ned));
+  EXPECT_LT(with_the_air.air.airspeed_mps, 1e-12);
+  EXPECT_LT(with_the_air.air_data.dynamic_pressure_pa, 1e-20);
+  F16State at_rest = trim.state;
+  at_rest.body.velocity_body_mps.setZero();
+  const F16Evaluation in_wind = EvaluateF16(ExactModel(), at_rest, trim.controls, Wind(v_ned));
+  const F16Evaluation flying = EvaluateF16(ExactModel(), trim.state, trim.controls);
+  EXPECT_NEAR(in_wind.air.airspeed_mps, flying.air.airspeed_mps, 1e-12);
+  EXPECT_NEAR(in_wind.air_data.dynamic_pressure_pa, flying.air_data.dynamic_pressure_pa, 1e-6);
+}
+
+TEST(F16Step, TrimmedAircraftInASteadyWindKeepsItsAirspeedAndDriftsWithTheWind) {
+  // The air-relative trim does not change in a uniform wind: same airspeed, alpha,
+  // altitude and controls; the position moves by the air-relative velocity plus the wind.
+  const math::Vec3 wind(8.0, -15.0, 0.0);  // the air moves 8 m/s north and 15 m/s west
+  F16TrimRequest request;
+  request.airspeed_mps = FeetToMetres(502.0);
+  request.altitude_m = FeetToMetres(1000.0);
+  request.heading_rad = DegToRad(30.0);
+  request.wind_ned_mps = wind;
+  const F16Trim trim = *TrimF16(ExactModel(), request);
+  F16State state = trim.state;
+  const F16Evaluation e0 = EvaluateF16(ExactModel(), state, trim.controls, Wind(wind));
+  const math::Vec3 v_air_ned = dynamics::NedFromBody(state.body) * e0.velocity_air_body_mps;
+  for (int i = 0; i < 10000; ++i) ASSERT_TRUE(StepF16(ExactModel(), trim.controls, kStepSeconds, Wind(wind), state));
+  const F16Evaluation e = EvaluateF16(ExactModel(), state, trim.controls, Wind(wind));
+  // The same bounds as the calm-air trim hold (TrimmedAircraftStaysTrimmedForTenSeconds).
+  EXPECT_NEAR(e.air.airspeed_mps, request.airspeed_mps, 1e-9);
+  EXPECT_NEAR(e.air.alpha_rad, trim.alpha_rad, 1e-11);
+  EXPECT_NEAR(e.air.beta_rad, 0.0, 1e-11);
+  EXPECT_NEAR(state.body.position_ned_m.z(), trim.state.body.position_ned_m.z(), 1e-8);
+  EXPECT_LT(state.body.omega_body_radps.norm(), 1e-12);
+  const math::Vec3 expected = trim.state.body.position_ned_m + 10.0 * (v_air_ned + wind);
+  EXPECT_LT((state.body.position_ned_m - expected).norm(), 1e-7);
+}
+
+TEST(F16Step, AHeadwindReducesTheGroundSpeedByTheWind) {
+  F16TrimRequest request;
+  request.airspeed_mps = FeetToMetres(502.0);
+  request.altitude_m = FeetToMetres(1000.0);
+  const math::Vec3 headwind(-20.0, 0.0, 0.0);  // heading north, the air moves south
+  request.wind_ned_mps = headwind;
+  const F16Trim trim = *TrimF16(ExactModel(), request);
+  F16State state = trim.state;
+  for (int i = 0; i < 10000; ++i)
+    ASSERT_TRUE(StepF16(ExactModel(), trim.controls, kStepSeconds, Wind(headwind), state));
+  const math::Vec3 ground_velocity = dynamics::NedFromBody(state.body) * state.body.velocity_body_mps;
+  EXPECT_NEAR(ground_velocity.x(), request.airspeed_mps - 20.0, 1e-9);
+  EXPECT_NEAR(state.body.position_ned_m.x(), 10.0 * (request.airspeed_mps - 20.0), 1e-7);
+  EXPECT_NEAR(state.body.position_ned_m.y(), 0.0, 1e-9);
+}
+
+TEST(F16Step, AUniformWindCarriesAnyManoeuvreWithTheAir) {
+  // Not only a trim: the whole air-relative motion in a uniform horizontal wind is the
+  // calm-air motion, displaced by wind * t. (A vertical wind would also move the
+  // aircraft through the atmosphere's density gradient, so the motions would differ.)
+  // Same control history in both; differences are rounding (the two paths add different
+  // numbers), bounded with room.
+  const F16Trim trim = TrimAt(600.0, 5000.0);
+  const math::Vec3 wind(12.0, 25.0, 0.0);
+  F16State calm = trim.state, windy = trim.state;
+  windy.body.velocity_body_mps += dynamics::NedFromBody(windy.body).transpose() * wind;
+  for (int i = 0; i < 3000; ++i) {
+    F16Controls u = trim.controls;
+    u.elevator_rad += DegToRad(2.0) * std::sin(i * 0.004);
+    u.aileron_rad = DegToRad(5.0) * std::sin(i * 0.011);
+    ASSERT_TRUE(StepF16(ExactModel(), u, kStepSeconds, calm));
+    ASSERT_TRUE(StepF16(ExactModel(), u, kStepSeconds, Wind(wind), windy));
+  }
+  const double t = 3000 * kStepSeconds;
+  EXPECT_LT((windy.body.position_ned_m - calm.body.position_ned_m - t * wind).norm(), 1e-7);
+  const math::Vec3 air = windy.body.velocity_body_mps - dynamics::NedFromBody(windy.body).transpose() * wind;
+  EXPECT_LT((air - calm.body.velocity_body_mps).norm(), 1e-9);
+  EXPECT_LT((windy.body.omega_body_radps - calm.body.omega_body_radps).norm(), 1e-10);
+  EXPECT_LT(windy.body.q_ned_from_body.angularDistance(calm.body.q_ned_from_body), 1e-10);
+}
+
+TEST(F16Step, TheWindStepAgreesWithRk4OfTheAirRelativeDerivative) {
+  // StepF16 in wind integrates the air-relative motion (a Galilean change of frame) and
+  // converts back; RK4 on the inertial state with the direct air-relative derivative
+  // (v_body - R_body_from_ned wind at each stage, F16Derivative with the wind) is the
+  // other way to integrate the same equations. Both are fourth order: one 1 ms step
+  // differs by truncation terms of order h^5 (and rounding), here far below 1e-9.
+  const F16Trim trim = TrimAt(600.0, 5000.0);
+  F16State state = trim.state;
+  F16Controls u = trim.controls;
+  u.aileron_rad = DegToRad(6.0);
+  u.elevator_rad -= DegToRad(3.0);
+  for (int i = 0; i < 500; ++i) ASSERT_TRUE(StepF16(ExactModel(), u, kStepSeconds, state));  // rolling, pulling
+  const math::Vec3 wind(14.0, -22.0, 3.0);  // with a downdraft: the stages' altitudes move too
+  state.body.velocity_body_mps += dynamics::NedFromBody(state.body).transpose() * wind;
+
+  F16State stepped = state;
+  ASSERT_TRUE(StepF16(ExactModel(), u, kStepSeconds, Wind(wind), stepped));
+  const F16PreparedControls prepared = PrepareF16Controls(ExactModel(), u);
+  std::uint64_t flags = 0;
+  F16AirframeState direct = dynamics::Rk4Step(F16AirframeState{state.body, state.power_percent}, kStepSeconds,
+                                               [&](const F16AirframeState& x) {
+                                                 return F16Derivative(ExactModel(), x, prepared, wind, flags);
+                                               });
+  dynamics::NormaliseAttitude(direct.body);
+  EXPECT_LT((stepped.body.position_ned_m - direct.body.position_ned_m).norm(), 1e-9);
+  EXPECT_LT((stepped.body.velocity_body_mps - direct.body.velocity_body_mps).norm(), 1e-10);
+  EXPECT_LT((stepped.body.omega_body_radps - direct.body.omega_body_radps).norm(), 1e-12);
+  EXPECT_LT(stepped.body.q_ned_from_body.angularDistance(direct.body.q_ned_from_body), 1e-13);
+  EXPECT_NEAR(stepped.power_percent, direct.power_percent, 1e-12);
+  EXPECT_EQ(stepped.envelope_flags, flags);
+}
+
+TEST(F16Step, NonFiniteWindIsRejectedAndTheStateKept) {
+  const F16Trim trim = TrimAt(502.0, 1000.0);
+  F16State state = trim.state;
+  const auto result = StepF16(ExactModel(), trim.controls, kStepSeconds,
+                              Wind(math::Vec3(0.0, std::numeric_limits<double>::infinity(), 0.0)), state);
+  ASSERT_FALSE(result.has_value());
+  EXPECT_EQ(result.error().field, "environment.wind_ned_mps");
+  EXPECT_EQ(AllBytes(state), AllBytes(trim.state));
+}
+
 }  // namespace
 }  // namespace sortie::aircraft

@@ -1,5 +1,8 @@
 // sortie-sim as a user runs it: the real binary, its exit codes, its one-line errors,
 // and the files it writes.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +30,49 @@ std::string Slurp(const fs::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+// A CSV file's columns by name, as numbers.
+struct Csv {
+  std::vector<std::string> names;
+  std::vector<std::vector<std::string>> rows;
+
+  std::vector<double> Column(const std::string& name) const {
+    std::vector<double> values;
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) {
+        for (const auto& row : rows) values.push_back(std::stod(row.at(i)));
+        return values;
+      }
+    ADD_FAILURE() << "no column " << name;
+    return values;
+  }
+};
+
+Csv ReadCsv(const fs::path& path) {
+  Csv csv;
+  std::ifstream in(path);
+  std::string line;
+  const auto split = [](const std::string& text) {
+    std::vector<std::string> cells;
+    std::stringstream stream(text);
+    std::string cell;
+    while (std::getline(stream, cell, ',')) cells.push_back(cell);
+    return cells;
+  };
+  if (std::getline(in, line)) csv.names = split(line);
+  while (std::getline(in, line)) csv.rows.push_back(split(line));
+  return csv;
+}
+
+// The number after `key` in the report line that starts with `key`.
+double ReportValue(const std::string& report, const std::string& key) {
+  const size_t at = report.find("\n" + key + " ");
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "no line " << key;
+    return 0.0;
+  }
+  return std::stod(report.substr(at + 1 + key.size()));
 }
 
 class SortieSim : public ::testing::Test {
@@ -66,6 +112,44 @@ TEST_F(SortieSim, TrimPrintsThePublishedCondition) {
   EXPECT_THAT(run.out, HasSubstr("throttle          0.13"));
 }
 
+TEST_F(SortieSim, TrimReachesTheSlowestPublishedLevelTrim) {
+  // Table 3.6-2's 130 ft/s row (alpha 45.6 deg, elevator 20.1 deg, throttle 0.816),
+  // just beyond the tables, which the trim used to miss.
+  const SimRun run = Sim("trim --airspeed 130ft/s --altitude 0ft --xcg 0.35 --constants textbook");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("alpha            45.59"));
+  EXPECT_THAT(run.out, HasSubstr("elevator         20.09"));
+  EXPECT_THAT(run.out, HasSubstr("throttle          0.815"));
+  EXPECT_THAT(run.out, HasSubstr("warning       outside the tabulated envelope"));
+}
+
+TEST_F(SortieSim, TrimsTheTurnAsTheReferenceOrWithZeroSideslip) {
+  // Table 3.6-3's coordinated turn (book: aileron 0.09891 deg, rudder -0.4218 deg; the
+  // model test holds them to the book's precision) by default; --sideslip zero is the
+  // other definition.
+  const std::string turn = "trim --airspeed 502ft/s --altitude 0ft --xcg 0.3 --constants textbook --turn-rate 0.3rad/s";
+  const SimRun reference = Sim(turn);
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+  EXPECT_THAT(reference.out, HasSubstr("(coordinated turn, sideslip free)"));
+  EXPECT_THAT(reference.out, HasSubstr("aileron           0.0988"));
+  EXPECT_THAT(reference.out, HasSubstr("rudder           -0.4217"));
+  const SimRun zero = Sim(turn + " --sideslip zero");
+  ASSERT_EQ(zero.exit_code, 0) << zero.err;
+  EXPECT_THAT(zero.out, HasSubstr("(coordinated turn, sideslip zero)"));
+  EXPECT_THAT(zero.out, HasSubstr("beta              0.000000 deg"));
+  EXPECT_EQ(Sim(turn + " --sideslip some").exit_code, 2);  // bad usage
+}
+
+TEST_F(SortieSim, PullUpBeyondFullThrottleNeedsTheUnboundedFlag) {
+  const std::string pull = "trim --airspeed 502ft/s --altitude 0ft --xcg 0.3 --constants textbook --pitch-rate 0.3rad/s";
+  const SimRun bounded = Sim(pull);
+  EXPECT_EQ(bounded.exit_code, 1);  // the command could not do its work
+  EXPECT_THAT(bounded.err, HasSubstr("needs throttle 1.023"));
+  const SimRun unbounded = Sim(pull + " --unbounded-throttle");
+  ASSERT_EQ(unbounded.exit_code, 0) << unbounded.err;
+  EXPECT_THAT(unbounded.out, HasSubstr("throttle          1.023"));
+}
+
 TEST_F(SortieSim, FlyWritesOneRowPerIntervalAndSummarises) {
   const fs::path inputs = dir_ / "inputs.csv";
   std::ofstream(inputs) << "time_s,throttle,elevator_deg,aileron_deg,rudder_deg\n1.0,,-2,,\n1.5,,,,\n";
@@ -95,7 +179,8 @@ TEST_F(SortieSim, BadValuesGiveOneLineNamingTheFlagAndExitTwo) {
       {"trim --airspeed 502 --altitude 0ft", "sortie-sim: --airspeed: '502' needs a unit (m/s, ft/s, kt, km/h)\n"},
       {"trim --airspeed 502ft/s --altitude 0ft --bogus", "sortie-sim: The following argument was not expected: --bogus\n"},
       {"trim --airspeed 502ft/s --altitude 0ft --constants nice", "sortie-sim: --constants: nice not in {exact,textbook}\n"},
-      {"trim --airspeed 502ft/s --altitude 0ft --aircraft b52", "sortie-sim: --aircraft: b52 not in {f16}\n"},
+      {"trim --airspeed 502ft/s --altitude 0ft --aircraft b52",
+       "sortie-sim: --aircraft: unknown type 'b52' (known: f16, c172)\n"},
       {"trim --airspeed 502ft/s --altitude 0ft --xcg 0.9",
        "sortie-sim: --xcg: xcg must be within [0.100000, 0.600000] (fraction of cbar), got 0.900000\n"},
       {"derivatives --state 1,2,3 --controls 0.5,0,0,0", "sortie-sim: --state: expected 13 comma-separated numbers, got 3\n"},
@@ -187,12 +272,164 @@ TEST_F(SortieSim, ManeuverWritesItsCsvAndFigures) {
   EXPECT_THAT(unknown.err, HasSubstr("unknown name 'loop'"));
 }
 
+// --- The Cessna 172 through trim, fly and maneuver.
+
+TEST_F(SortieSim, C172TrimIsPlausibleAndBalanced) {
+  const SimRun run = Sim("trim --aircraft c172 --airspeed 90kt --altitude 3000ft");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, StartsWith("# Cessna 172 trim (straight), 2300 lb"));
+  // A 90 kt cruise at 3000 ft takes about half the O-320's 160 hp: the throttle well
+  // inside its travel, the elevator within a few degrees of neutral (its travel is
+  // -28..23 deg), the alpha a cruise's few degrees.
+  const double throttle = ReportValue(run.out, "throttle");
+  EXPECT_GT(throttle, 0.4);
+  EXPECT_LT(throttle, 0.9);
+  const double elevator = ReportValue(run.out, "elevator");
+  EXPECT_GT(elevator, -5.0);
+  EXPECT_LT(elevator, 3.0);
+  const double alpha = ReportValue(run.out, "alpha");
+  EXPECT_GT(alpha, 1.0);
+  EXPECT_LT(alpha, 6.0);
+  // Every residual derivative is at rounding level (the trim test holds them to its own
+  // tolerance); 1e-8 in SI is far below anything that would move the aircraft.
+  const size_t at = run.out.find("\nresiduals ");
+  ASSERT_NE(at, std::string::npos);
+  std::string line = run.out.substr(at + 1, run.out.find('\n', at + 1) - at - 1);
+  std::replace(line.begin(), line.end(), ',', ' ');
+  std::stringstream words(line);
+  std::string word;
+  int residuals = 0;
+  while (words >> word) {
+    if (word.find('e') == std::string::npos || !(std::isdigit(word[0]) || word[0] == '-')) continue;
+    EXPECT_LT(std::fabs(std::stod(word)), 1e-8) << line;
+    ++residuals;
+  }
+  EXPECT_EQ(residuals, 7) << line;
+
+  // A steady climb at full throttle solves its flight-path angle: a climb.
+  const SimRun climb = Sim("trim --aircraft c172 --airspeed 70kt --altitude 0ft --throttle 1 --flaps 0deg");
+  ASSERT_EQ(climb.exit_code, 0) << climb.err;
+  EXPECT_THAT(climb.out, HasSubstr("(steady climb at throttle 1.000)"));
+  EXPECT_GT(ReportValue(climb.out, "climb_angle"), 3.0);
+}
+
+TEST_F(SortieSim, C172FlyWithTrimInputsHoldsTheTrimAltitude) {
+  const fs::path inputs = dir_ / "inputs.csv";
+  std::ofstream(inputs) << "time_s,throttle,elevator_deg,aileron_deg,rudder_deg\n0,,,,\n5.0,,,,\n";
+  const fs::path trajectory = dir_ / "trajectory.csv";
+  const SimRun run = Sim("fly --aircraft c172 --trim-airspeed 90kt --trim-altitude 3000ft --inputs " +
+                         inputs.string() + " --seconds 10 --every 10 --out " + trajectory.string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("flew          10.000 s in 10000 RK4 steps of 1 ms, inputs: 2 rows"));
+  const Csv csv = ReadCsv(trajectory);
+  ASSERT_FALSE(csv.names.empty());
+  EXPECT_EQ(csv.names.front(), "time_s");
+  EXPECT_EQ(csv.names.at(1), "position_ned_m.x");  // the C172's state list, field by field
+  // t = 0, then every 10 ms to 10 s inclusive.
+  ASSERT_EQ(csv.rows.size(), 1001u);
+  EXPECT_EQ(csv.rows.back().front(), "10.000");
+  // Empty cells are the trim's values, so the aircraft stays trimmed. Its residuals
+  // (rounding level, see above) move it by far less than a millimetre in 10 s; 0.1 m
+  // is loose against that and tight against a wrong input held: 0.1 deg more
+  // elevator loses 2.3 m in these 10 s, 1 % more throttle gains 0.7 m.
+  const std::vector<double> altitude = csv.Column("altitude_m");
+  const double trim_altitude = 3000.0 * 0.3048;
+  for (double h : altitude) EXPECT_NEAR(h, trim_altitude, 0.1);
+  for (double throttle : csv.Column("input_throttle")) EXPECT_DOUBLE_EQ(throttle, csv.Column("input_throttle")[0]);
+
+  // An input outside the C172's travel is bad usage, naming the file and line.
+  std::ofstream(inputs) << "time_s,throttle,elevator_deg,aileron_deg,rudder_deg\n1,,,,20\n";
+  const SimRun bad = Sim("fly --aircraft c172 --trim-airspeed 90kt --trim-altitude 3000ft --inputs " +
+                         inputs.string() + " --out " + trajectory.string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("inputs.csv:2: rudder_deg 20 is outside"));
+}
+
+TEST_F(SortieSim, C172ManeuverRollsAsTheStickDoes) {
+  // Half right stick for 2 s, then half left for 3.5 s, then centred: through the
+  // mechanical ailerons the bank goes right, then through level to the left.
+  const fs::path commands = dir_ / "rolls.csv";
+  std::ofstream(commands) << "time_s,stick_roll,stick_pitch,stick_yaw,throttle\n1,0.5,0,0,\n3,-0.5,0,0,\n6.5,0,0,0,\n";
+  const SimRun run = Sim("maneuver --aircraft c172 --commands " + commands.string() + " --every 100 --out " +
+                         dir_.string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("inputs: 3 stick rows"));
+  const Csv csv = ReadCsv(dir_ / "rolls.csv");
+  const std::vector<double> time = csv.Column("time_s"), bank = csv.Column("roll_deg"),
+                            stick = csv.Column("stick_roll");
+  ASSERT_EQ(time.size(), 76u);  // 0 .. 7.5 s every 0.1 s
+  const auto at = [&](double t) {
+    for (size_t i = 0; i < time.size(); ++i)
+      if (std::fabs(time[i] - t) < 1e-6) return i;
+    ADD_FAILURE() << t;
+    return size_t{0};
+  };
+  EXPECT_LT(std::fabs(bank[at(1.0)]), 1.0);  // trimmed wings level until the first row
+  EXPECT_DOUBLE_EQ(stick[at(2.0)], 0.5);
+  EXPECT_GT(bank[at(3.0)], 20.0);  // right stick: right bank
+  EXPECT_DOUBLE_EQ(stick[at(5.0)], -0.5);
+  EXPECT_LT(bank[at(6.5)], -20.0);  // left stick: through level to a left bank
+  // The rate-command manoeuvres are the F-16's.
+  const SimRun named = Sim("maneuver roll --aircraft c172 --out " + dir_.string());
+  EXPECT_EQ(named.exit_code, 2);
+  EXPECT_THAT(named.err, HasSubstr("'roll' is a rate-command manoeuvre for the f16 only"));
+  const SimRun list = Sim("maneuver --list");
+  EXPECT_THAT(list.out, HasSubstr("roll          [f16] "));
+  EXPECT_THAT(list.out, HasSubstr("--commands    [f16, c172] "));
+}
+
+TEST_F(SortieSim, OptionsOfOneTypeAreErrorsWithAnother) {
+  const std::string c172_trim = "trim --aircraft c172 --airspeed 90kt --altitude 3000ft ";
+  const std::string c172_fly = "fly --aircraft c172 --trim-airspeed 90kt --trim-altitude 3000ft --out x.csv ";
+  const std::string c172_maneuver = "maneuver --aircraft c172 --commands x.csv ";
+  struct Case {
+    std::string args, option, command;
+  };
+  const std::vector<Case> f16_only = {
+      {c172_trim + "--constants textbook", "--constants", "trim"},
+      {c172_trim + "--xcg 0.3", "--xcg", "trim"},
+      {c172_trim + "--data /tmp", "--data", "trim"},
+      {c172_trim + "--turn-rate 3deg/s", "--turn-rate", "trim"},
+      {c172_trim + "--pitch-rate 3deg/s", "--pitch-rate", "trim"},
+      {c172_trim + "--sideslip zero", "--sideslip", "trim"},
+      {c172_trim + "--unbounded-throttle", "--unbounded-throttle", "trim"},
+      {c172_fly + "--xcg 0.3", "--xcg", "fly"},
+      {c172_fly + "--constants exact", "--constants", "fly"},
+      {c172_fly + "--textbook-units", "--textbook-units", "fly"},
+      {c172_fly + "--actuators", "--actuators", "fly"},
+      {c172_maneuver + "--xcg 0.3", "--xcg", "maneuver"},
+      {c172_maneuver + "--constants textbook", "--constants", "maneuver"},
+  };
+  for (const Case& c : f16_only) {
+    const SimRun run = Sim(c.args);
+    EXPECT_EQ(run.exit_code, 2) << c.args;
+    EXPECT_EQ(run.err, "sortie-sim: " + c.command + ": " + c.option + " applies to the f16 only, not to the c172\n")
+        << c.args;
+  }
+  const std::vector<Case> c172_only = {
+      {"trim --airspeed 500ft/s --altitude 0ft --flaps 10deg", "--flaps", "trim"},
+      {"trim --airspeed 500ft/s --altitude 0ft --weight 2000lb", "--weight", "trim"},
+      {"trim --airspeed 500ft/s --altitude 0ft --throttle 1", "--throttle", "trim"},
+      {"maneuver --commands x.csv --control-mode assisted", "--control-mode", "maneuver"},
+  };
+  for (const Case& c : c172_only) {
+    const SimRun run = Sim(c.args);
+    EXPECT_EQ(run.exit_code, 2) << c.args;
+    EXPECT_EQ(run.err, "sortie-sim: " + c.command + ": " + c.option + " applies to the c172 only, not to the f16\n")
+        << c.args;
+  }
+  const SimRun derivatives = Sim("derivatives --aircraft c172 --state 1,2,3,4,5,6,7,8,9,10,11,12,13 --controls 0,0,0,0");
+  EXPECT_EQ(derivatives.exit_code, 2);
+  EXPECT_THAT(derivatives.err, HasSubstr("derivatives: the 13-state textbook derivatives are the f16's"));
+}
+
 TEST_F(SortieSim, HelpDocumentsTheCommands) {
   const SimRun run = Sim("fly --help");
   EXPECT_EQ(run.exit_code, 0);
   EXPECT_THAT(run.out, HasSubstr("--trim-airspeed"));
   EXPECT_THAT(run.out, HasSubstr("m/s, ft/s, kt, km/h"));
   EXPECT_THAT(run.out, HasSubstr("--textbook-units"));
+  EXPECT_THAT(run.out, HasSubstr("for the c172 the elevator"));  // what the C172's input file holds
 }
 
 }  // namespace

@@ -1,0 +1,161 @@
+#include "server/net/session_messages.h"
+
+#include <cmath>
+
+#include "shared/math/units.h"
+#include "shared/wire/entity_codec.h"
+#include "shared/wire/event_codec.h"
+#include "shared/wire/framing.h"
+
+namespace sortie::server {
+
+Frame EncodeFrame(const v1::ServerMessage& message) {
+  return std::make_shared<const std::string>(wire::EncodeFrame(message));
+}
+
+v1::SessionState ToProto(range::SessionState s) {
+  switch (s) {
+    case range::SessionState::kCreated: return v1::SESSION_STATE_CREATED;
+    case range::SessionState::kRunning: return v1::SESSION_STATE_RUNNING;
+    case range::SessionState::kPaused: return v1::SESSION_STATE_PAUSED;
+    case range::SessionState::kEnded: return v1::SESSION_STATE_ENDED;
+  }
+  return v1::SESSION_STATE_UNSPECIFIED;
+}
+
+namespace {
+
+v1::Turbulence ToProto(environment::TurbulenceSeverity t) {
+  switch (t) {
+    case environment::TurbulenceSeverity::kNone: return v1::TURBULENCE_NONE;
+    case environment::TurbulenceSeverity::kLight: return v1::TURBULENCE_LIGHT;
+    case environment::TurbulenceSeverity::kModerate: return v1::TURBULENCE_MODERATE;
+    case environment::TurbulenceSeverity::kSevere: return v1::TURBULENCE_SEVERE;
+  }
+  return v1::TURBULENCE_UNSPECIFIED;
+}
+
+v1::ControlMode ToProto(control::ControlMode mode) {
+  return mode == control::ControlMode::kAssisted ? v1::CONTROL_MODE_ASSISTED : v1::CONTROL_MODE_NORMAL;
+}
+
+void DescribeTerrain(const environment::Terrain& terrain, v1::TerrainInfo& out) {
+  out.set_name(terrain.Name());
+  out.set_checksum(terrain.Checksum());
+  if (terrain.IsFlat()) out.set_flat_elevation_m(terrain.MinHeight());
+  for (const environment::Runway& r : terrain.Runways()) {
+    v1::Runway* runway = out.add_runways();
+    runway->set_name(r.name);
+    runway->set_threshold_north_m(r.threshold_north_m);
+    runway->set_threshold_east_m(r.threshold_east_m);
+    runway->set_elevation_m(r.elevation_m);
+    runway->set_heading_deg(units::RadToDeg(r.heading_rad));
+    runway->set_length_m(r.length_m);
+    runway->set_width_m(r.width_m);
+  }
+}
+
+}  // namespace
+
+environment::WeatherConfig WeatherFromProto(const v1::Weather& w) {
+  environment::WeatherConfig config;
+  config.wind_speed_mps = w.wind_speed_mps();
+  config.wind_from_rad = units::DegToRad(w.wind_from_deg());
+  switch (w.turbulence()) {
+    case v1::TURBULENCE_LIGHT: config.turbulence = environment::TurbulenceSeverity::kLight; break;
+    case v1::TURBULENCE_MODERATE: config.turbulence = environment::TurbulenceSeverity::kModerate; break;
+    case v1::TURBULENCE_SEVERE: config.turbulence = environment::TurbulenceSeverity::kSevere; break;
+    default: config.turbulence = environment::TurbulenceSeverity::kNone; break;
+  }
+  return config;
+}
+
+void DescribeWeather(const range::SessionWeather& weather, v1::Weather& out) {
+  const environment::WeatherConfig& w = weather.wind.Config();
+  out.set_wind_speed_mps(w.wind_speed_mps);
+  out.set_wind_from_deg(units::RadToDeg(w.wind_from_rad));
+  out.set_turbulence(ToProto(w.turbulence));
+  out.set_seed(weather.seed);
+}
+
+void DescribeAircraft(const range::Aircraft& a, std::uint32_t max_health, v1::EntityInfo& e) {
+  const vehicle::VehicleInfo& info = vehicle::InfoOf(a.type);
+  e.set_entity_id(a.id);
+  e.set_kind(v1::ENTITY_KIND_AIRCRAFT);
+  e.set_aircraft_type(static_cast<v1::AircraftType>(info.wire_type));
+  e.set_callsign(a.callsign);
+  e.set_mesh(std::string(info.collision_mesh));
+  e.set_max_health(max_health);
+  e.set_display_name(std::string(info.display_name));
+  for (std::string_view name : info.effectors) e.add_effectors(std::string(name));
+}
+
+void DescribeTarget(const range::Target& t, const range::RangeAssets& assets, v1::EntityInfo& e) {
+  e.set_entity_id(t.id);
+  e.set_kind(v1::ENTITY_KIND_TARGET);
+  e.set_callsign(t.label);
+  e.set_mesh(t.mesh_name);
+  e.set_max_health(t.max_health);
+  if (auto mesh = assets.FindMesh(t.mesh_name)) e.set_display_name((*mesh)->display_name);
+}
+
+v1::SessionInfo DescribeSession(const range::RangeSession& s, bool with_join_code) {
+  v1::SessionInfo info;
+  const range::SessionConfig& c = s.Config();
+  info.set_session_id(s.Id());
+  info.set_name(c.name);
+  info.set_state(ToProto(s.State()));
+  info.mutable_range_origin()->set_latitude_deg(c.origin.latitude_deg);
+  info.mutable_range_origin()->set_longitude_deg(c.origin.longitude_deg);
+  info.mutable_range_origin()->set_altitude_m(c.origin.altitude_m);
+  if (with_join_code) info.set_join_code(c.join_code);
+  info.set_snapshot_rate_hz(c.snapshot_rate_hz);
+  info.set_sample_rate_hz(c.sample_rate_hz);
+  info.set_crash_policy(c.crash_policy == range::CrashPolicy::kRemove ? v1::CRASH_POLICY_REMOVE
+                                                                       : v1::CRASH_POLICY_RESPAWN);
+  info.set_control_mode(ToProto(c.control_mode));
+  info.set_tick(s.GetWorld().CurrentTick());
+  for (const range::Aircraft& a : s.GetWorld().AircraftList())
+    DescribeAircraft(a, range::kDefaultAircraftHealth, *info.add_entities());
+  for (const range::Target& t : s.GetWorld().Targets())
+    DescribeTarget(t, s.GetWorld().Assets(), *info.add_entities());
+  DescribeTerrain(s.Terrain(), *info.mutable_terrain());
+  DescribeWeather(s.GetWorld().Weather(), *info.mutable_weather());
+  return info;
+}
+
+Frame SnapshotEncoder::Encode(const range::RangeSession& session) {
+  const range::World& world = session.GetWorld();
+  v1::Snapshot* snapshot = scratch_.mutable_snapshot();
+  snapshot->set_session_id(session.Id());
+  snapshot->set_tick(world.CurrentTick());
+  snapshot->set_state(ToProto(session.State()));
+  // Reuse the entity messages of the last encoding: Clear() keeps their memory.
+  auto* entities = snapshot->mutable_entities();
+  const auto& aircraft = world.AircraftList();
+  const auto& targets = world.Targets();
+  const int count = static_cast<int>(aircraft.size() + targets.size());
+  while (entities->size() > count) entities->RemoveLast();
+  int i = 0;
+  const auto next = [&]() { return i < entities->size() ? entities->Mutable(i++) : (++i, entities->Add()); };
+  for (const range::Aircraft& a : aircraft) wire::EncodeEntity(world.Sample(a), *next());
+  for (const range::Target& t : targets) wire::EncodeEntity(world.Sample(t), *next());
+  return EncodeFrame(scratch_);
+}
+
+EventMessages EncodeEvents(const range::RangeSession& session, const std::vector<range::Event>& events) {
+  EventMessages out;
+  out.all.mutable_events()->set_session_id(session.Id());
+  out.instructors.mutable_events()->set_session_id(session.Id());
+  for (const range::Event& e : events) {
+    v1::ServerMessage& to = e.type == range::EventType::kRecorderError ? out.instructors : out.all;
+    v1::Event* encoded = to.mutable_events()->add_events();
+    wire::EncodeEvent(e, *encoded);
+    if (e.type == range::EventType::kTargetPlaced)
+      if (const range::Target* t = session.GetWorld().FindTarget(e.entity))
+        DescribeTarget(*t, session.GetWorld().Assets(), *encoded->mutable_entity_info());
+  }
+  return out;
+}
+
+}  // namespace sortie::server

@@ -27,14 +27,16 @@ constexpr BuiltInLooks kBuiltIn[] = {
     {"container", true, "Shipping container", "Ground+Static+Container"},
     {"banner", false, "Towed banner", "Air+Minor+Decoy"},
     {"drone", false, "Target drone", "Air+Light+FixedWing"},
-    {"f16", false, "F-16C", "Air+FixedWing"},
-    {"c172", false, "Cessna 172", "Air+FixedWing"},
 };
 
-const BuiltInLooks* LooksOf(std::string_view mesh) {
+// A built-in target's looks, or a registered vehicle's for its collision mesh (an
+// aircraft placed as a target looks like that aircraft); nothing for other meshes.
+std::optional<BuiltInLooks> LooksOf(std::string_view mesh) {
   for (const BuiltInLooks& l : kBuiltIn)
-    if (l.mesh == mesh) return &l;
-  return nullptr;
+    if (l.mesh == mesh) return l;
+  for (const vehicle::VehicleInfo& info : vehicle::kVehicleInfos)
+    if (info.collision_mesh == mesh) return BuiltInLooks{mesh, false, info.display_name, info.acmi_type};
+  return std::nullopt;
 }
 
 // Two guns fire the same round if everything the weapons phase uses of it agrees.
@@ -83,7 +85,7 @@ std::expected<std::unique_ptr<const RangeAssets>, Error> RangeAssets::Load(const
   for (std::string_view name : geometry::TargetMeshNames()) {
     auto mesh = geometry::LoadTargetMesh(name);
     if (!mesh) return std::unexpected(mesh.error().WithContext("built-in mesh '" + std::string(name) + "'"));
-    const BuiltInLooks* looks = LooksOf(name);
+    const std::optional<BuiltInLooks> looks = LooksOf(name);
     if (auto added = assets->Add(std::move(*mesh), looks && looks->on_ground,
                                  std::string(looks ? looks->display_name : name),
                                  std::string(looks ? looks->acmi_type : "Ground+Static+Building"));

@@ -41,12 +41,13 @@ db::SessionId MakeSession(db::SessionStore& store, int aircraft, int minutes) {
   s.origin_longitude_deg = 120.21;
   s.crash_policy = "respawn";
   const db::SessionId id = *store.CreateSession(s);
-  for (int a = 1; a <= aircraft; ++a)
+  for (int a = 1; a <= aircraft; ++a) {
     db::EntityRecord e{id, static_cast<db::EntityId>(a), "aircraft", "f16", "VIPER" + std::to_string(a), 0, 0};
     e.display_name = "F-16C";
     e.acmi_type = "Air+FixedWing";
     e.effectors = {"elevator_rad", "aileron_rad", "rudder_rad", "power_percent", "afterburner_ratio"};
     (void)store.AddEntity(e);
+  }
   for (int t = 0; t < 10; ++t)
     (void)store.AddEntity({id, static_cast<db::EntityId>(100 + t), "target", "truck", "truck-" + std::to_string(t), 0, 0});
   std::vector<db::SampleRecord> batch;

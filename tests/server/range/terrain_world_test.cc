@@ -276,7 +276,9 @@ TEST(TerrainWorld, AnF16FiringAtTheHillPutsEveryRoundOnTheFaceAtTheRightTick) {
   ASSERT_TRUE(world.SubmitInput(shooter, Hold(1, TrimThrottle(trim), true)));
   std::vector<Event> events;
   for (int tick = 0; tick < 6000; ++tick) {
-    if (tick == 200) ASSERT_TRUE(world.SubmitInput(shooter, Hold(2, TrimThrottle(trim), false)));
+    if (tick == 200) {
+      ASSERT_TRUE(world.SubmitInput(shooter, Hold(2, TrimThrottle(trim), false)));
+    }
     world.Step();
     for (Event& e : world.TakeEvents()) events.push_back(std::move(e));
     if (tick > 200 && world.Rounds().RoundsInFlight() == 0) break;
@@ -713,6 +715,7 @@ TEST(TerrainWorld, AC172SpawnedOrRepositionedUnderTheTerrainIsANamedErrorAndOthe
   inside.north_m = hill.x();
   inside.east_m = hill.y();
   inside.altitude_m = 500.0;
+  ASSERT_GT(HillHeight(0.0), inside.altitude_m + 250.0) << "the hill's top stands well above the trim";
   inside.airspeed_mps = 50.0;
   auto trim = vehicle::TrimAny(testing::TestAssets().Vehicles(), c172, inside, testing::FlatTerrain(0.0));
   ASSERT_TRUE(trim.has_value()) << trim.error().message;

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Quick start, command 1: install what is missing, build (release), and run a local
 # range over real terrain: a server on loopback with its database in out/, flying the
-# synthetic valley of deploy/local-range.toml (a DEM read through GDAL, runway 09, a
-# light easterly with light turbulence); an instructor session created with sortie-ctl;
-# eight trucks placed at random on the slope south of the runway; four bot F-16s
+# synthetic valley of deploy/local-range.toml (a DEM read through GDAL, runway 09,
+# calm air); an instructor session created with sortie-ctl;
+# eight trucks placed at random on the valley floor 5 km north; four bot F-16s
 # strafing them while a bot Cessna 172 takes off from runway 09, flies a circuit and
 # lands; their summaries, the score table, the session ended, the server stopped (its
 # loop figures printed), the session exported for Tacview (out/session-N.zip.acmi), and
@@ -41,7 +41,7 @@ ctl=("$bin/sortie-ctl" --server "$address" --db "$db")
 created=$("${ctl[@]}" session create --name "local range" --spawn-altitude 1200 --spawn-airspeed 180)
 echo "$created"
 session=$(echo "$created" | sed -n 's/^session \([0-9]*\).*/\1/p' | head -1)
-"${ctl[@]}" target place "$session" --mesh truck --north -3500 --east 0 --count 8 --radius 400
+"${ctl[@]}" target place "$session" --mesh truck --north 5000 --east 750 --count 8 --radius 400
 "${ctl[@]}" session start "$session"
 echo
 echo "run-local: a C172 flies a circuit from runway 09 (about five minutes) while four F-16s strafe"

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Quick start, command 1: install what is missing, build (release), and run a local
 # range over real terrain: a server on loopback with its database in out/, flying the
-# synthetic valley of deploy/local-range.toml (a DEM read through GDAL, runway 09,
-# calm air); an instructor session created with sortie-ctl;
+# synthetic valley of deploy/local-range.toml (a DEM read through GDAL, runway 09, a
+# light easterly with light turbulence); an instructor session created with sortie-ctl;
 # eight trucks placed at random on the valley floor 5 km north; four bot F-16s
 # strafing them while a bot Cessna 172 takes off from runway 09, flies a circuit and
 # lands; their summaries, the score table, the session ended, the server stopped (its

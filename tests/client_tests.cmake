@@ -23,5 +23,5 @@ add_dependencies(client_test sortie-server sortie-bot sortie-ctl)
 # The bots' circuit flown by a C172 in the range's World (no sockets: the World's own
 # samples in, inputs out), in still air and in wind.
 sortie_add_test(bot_flight_test
-  SOURCES client/bot/circuit_test.cc
+  SOURCES client/bot/circuit_test.cc client/bot/strafe_wind_test.cc
   LIBS sortie_range sortie_bot_cli)

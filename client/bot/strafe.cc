@@ -14,15 +14,24 @@
 namespace sortie::bot {
 namespace {
 
-// Gains of the aiming loop: the sight's miss, as an angle seen from the gun, to body
-// rates (1/s). The rate loop tracks in about a tenth of a second, so a 1 s time
-// constant on the aim is well damped; yaw corrects the small lateral misses directly,
-// bank the large ones.
+// Gains of the aiming loop: the sight's miss, as an angle seen from the gun. Vertical:
+// to pitch rate (1/s); the rate loop tracks in about a tenth of a second, so a 1 s time
+// constant on the aim is well damped. Lateral: to bank, as a pilot corrects, never to
+// rudder: the fly-by-wire turns a yaw demand into sideslip, and a sideslipping gun
+// throws its rounds sideways, more so the more it skids (in a crosswind the rudder
+// loop chased its own drift and never fired). 20 rad of bank per rad of miss turns
+// the nose at about 1.1 times the miss per second at 180 m/s.
 constexpr double kAimPitchGain = 1.5;
-constexpr double kAimYawGain = 1.0;
-constexpr double kAimBankGain = 4.0;        // rad of bank per rad of lateral miss
-constexpr double kMaxAimBankRad = 0.5;
+constexpr double kAimBankGain = 20.0;
+constexpr double kMaxAimBankRad = 1.0;
 constexpr double kMaxAimPitchRateDegS = 8.0;
+// The lateral integral: a crosswind drifts the aircraft and its rounds, which the
+// proportional bank alone holds a few metres off. Gain (1/s); it runs once the lateral
+// miss is within 10 mrad (the run-in's first seconds bring the nose onto the sight line,
+// where large errors would wind it up) and holds at most 50 mrad s.
+constexpr double kAimIntegralGain = 0.5;
+constexpr double kAimIntegralStartRad = 0.01;
+constexpr double kMaxAimIntegralRadS = 0.05;
 // Turning back toward the target: bank per radian of bearing error, at most 70 degrees
 // (a 2.9 g turn, within the patterns' 8 deg/s pitch rate at 180 m/s); the attack starts
 // within this bearing.
@@ -101,16 +110,21 @@ StrafeCommand StrafePilot::Attack(const wire::EntitySample& own, const StrafeTar
     error_body = gun_line - los;
   }
   // A miss below the target (+z body) wants the nose up; one to the right (+y) wants
-  // it left.
+  // it left, by banking left.
   const double max_pitch = units::DegToRad(kMaxAimPitchRateDegS);
   const double pitch_rate = std::clamp(kAimPitchGain * error_body.z(), -max_pitch, max_pitch);
-  const double yaw_rate = -kAimYawGain * error_body.y();
   const math::EulerZyx euler = math::EulerFromQuat(own.q_ned_from_body);
-  const double bank = std::clamp(-kAimBankGain * error_body.y(), -kMaxAimBankRad, kMaxAimBankRad);
+  // The integral runs once the aim is close (the run-in's first seconds bring the nose
+  // onto the line of sight, where large errors would wind it up).
+  if (sight.valid && std::fabs(error_body.y()) < kAimIntegralStartRad)
+    aim_integral_lateral_ = std::clamp(aim_integral_lateral_ + error_body.y() * dt_s, -kMaxAimIntegralRadS,
+                                       kMaxAimIntegralRadS);
+  const double bank = std::clamp(-kAimBankGain * (error_body.y() + kAimIntegralGain * aim_integral_lateral_),
+                                 -kMaxAimBankRad, kMaxAimBankRad);
   const double roll_rate = std::clamp(1.5 * Wrap(bank - euler.roll_rad), -units::DegToRad(kMaxRollRateDegS),
                                       units::DegToRad(kMaxRollRateDegS));
   StrafeCommand c;
-  const math::Vec3 stick = stick_.Stick(math::Vec3(roll_rate, pitch_rate, yaw_rate), own.omega_body_radps, dt_s);
+  const math::Vec3 stick = stick_.Stick(math::Vec3(roll_rate, pitch_rate, 0.0), own.omega_body_radps, dt_s);
   c.stick.roll = stick.x();
   c.stick.pitch = stick.y();
   c.stick.yaw = stick.z();
@@ -140,7 +154,10 @@ StrafeCommand StrafePilot::Next(const wire::EntitySample& own, std::span<const S
   const double height = target->position_ned_m.z() - own.position_ned_m.z();  // above the target's base
   const double distance = HorizontalDistance(own.position_ned_m, target->position_ned_m);
   const double slant = (target->position_ned_m - own.position_ned_m).norm();
-  const double bearing_error = Wrap(Bearing(own.position_ned_m, target->position_ned_m) - euler.yaw_rad);
+  // Against the ground track, not the nose: in a crosswind the two differ by the crab,
+  // and it is the track that has to point at the target for a run.
+  const double track = std::atan2(own.velocity_ned_mps.y(), own.velocity_ned_mps.x());
+  const double bearing_error = Wrap(Bearing(own.position_ned_m, target->position_ned_m) - track);
 
   // Transitions first, then the phase's flying.
   switch (phase_) {
@@ -165,6 +182,7 @@ StrafeCommand StrafePilot::Next(const wire::EntitySample& own, std::span<const S
       } else if (distance <= options_.run_in_distance_m && std::fabs(bearing_error) < kAttackBearingRad) {
         phase_ = Phase::kAttack;
         ++passes_;
+        aim_integral_lateral_ = 0.0;
       }
       break;
     case Phase::kDone:

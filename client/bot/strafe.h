@@ -82,6 +82,9 @@ class StrafePilot {
   Phase phase_ = Phase::kTurnIn;
   std::optional<std::uint32_t> target_id_;
   std::uint32_t passes_ = 0;
+  // The aim's integral of the lateral miss (rad s), from the start of the pass: a
+  // crosswind drifts the rounds, which a proportional bank alone holds off the target.
+  double aim_integral_lateral_ = 0.0;
   std::uint32_t targets_chosen_ = 0;
   bool fired_ = false;  // has pulled the trigger with rounds left
 };

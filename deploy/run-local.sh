@@ -15,7 +15,8 @@ cd "$root"
 
 ./deploy/setup.sh
 cmake --preset release >/dev/null
-cmake --build --preset release
+# Only the programs the job runs (the tests and benchmarks are command 2's).
+cmake --build --preset release --target sortie-server sortie-ctl sortie-bot
 
 bin=build/release/bin
 mkdir -p out

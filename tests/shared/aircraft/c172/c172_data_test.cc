@@ -5,47 +5,23 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <map>
 #include <string>
 
 #include "shared/aircraft/c172/c172_model.h"
+#include "tests/support/edited_data_files.h"
 
 namespace sortie::aircraft {
 namespace {
 
 using ::testing::HasSubstr;
+using sortie::testing::ReplaceFirst;
 
-class EditedFiles {
- public:
-  EditedFiles() {
-    for (const EmbeddedFile& f : EmbeddedC172DataFiles())
-      files_[std::string(f.name)] = std::string(f.text);
-  }
-  std::string& operator[](const std::string& name) { return files_.at(name); }
-  void Remove(const std::string& name) { files_.erase(name); }
-  std::expected<C172Data, Error> Load() const {
-    return LoadC172Data([this](std::string_view name) -> std::expected<std::string, Error> {
-      const auto it = files_.find(std::string(name));
-      if (it == files_.end()) return std::unexpected(Error{"no such file"});
-      return it->second;
-    });
-  }
-
- private:
-  std::map<std::string, std::string> files_;
+// The embedded files, with edits applied per file name.
+struct EditedFiles : sortie::testing::EditedDataFiles<C172Data, LoadC172Data> {
+  EditedFiles() : EditedDataFiles(EmbeddedC172DataFiles()) {}
 };
 
-void ReplaceFirst(std::string& text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  ASSERT_NE(at, std::string::npos) << from;
-  text.replace(at, from.size(), to);
-}
-
-std::string LoadError(const EditedFiles& files) {
-  const auto loaded = files.Load();
-  EXPECT_FALSE(loaded.has_value());
-  return loaded ? std::string() : loaded.error().message;
-}
+std::string LoadError(const EditedFiles& files) { return files.LoadError(); }
 
 TEST(C172Data, ShippedFilesLoad) {
   const auto d = LoadEmbeddedC172Data();

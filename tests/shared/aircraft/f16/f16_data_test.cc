@@ -2,48 +2,25 @@
 // the load with its file, line and what was expected; nothing half-loaded survives.
 #include "shared/aircraft/f16/f16_data.h"
 
-#include <map>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/edited_data_files.h"
+
 namespace sortie::aircraft {
 namespace {
 
 using ::testing::HasSubstr;
+using sortie::testing::ReplaceFirst;
 
 // The embedded files, with edits applied per file name.
-class EditedFiles {
- public:
-  EditedFiles() {
-    for (const EmbeddedFile& f : EmbeddedF16DataFiles()) files_[std::string(f.name)] = std::string(f.text);
-  }
-  std::string& operator[](const std::string& name) { return files_.at(name); }
-  void Remove(const std::string& name) { files_.erase(name); }
-  std::expected<F16Data, Error> Load() const {
-    return LoadF16Data([this](std::string_view name) -> std::expected<std::string, Error> {
-      const auto it = files_.find(std::string(name));
-      if (it == files_.end()) return std::unexpected(Error{"no such file"});
-      return it->second;
-    });
-  }
-
- private:
-  std::map<std::string, std::string> files_;
+struct EditedFiles : sortie::testing::EditedDataFiles<F16Data, LoadF16Data> {
+  EditedFiles() : EditedDataFiles(EmbeddedF16DataFiles()) {}
 };
 
-void ReplaceFirst(std::string& text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  ASSERT_NE(at, std::string::npos) << from;
-  text.replace(at, from.size(), to);
-}
-
-std::string LoadError(const EditedFiles& files) {
-  const auto loaded = files.Load();
-  EXPECT_FALSE(loaded.has_value());
-  return loaded ? std::string() : loaded.error().message;
-}
+std::string LoadError(const EditedFiles& files) { return files.LoadError(); }
 
 TEST(F16Data, ShippedFilesLoad) {
   const auto data = LoadEmbeddedF16Data();

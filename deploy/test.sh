@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Quick start, command 2 (and what CI runs): install what is missing, then build and run
 # the whole test suite twice: under AddressSanitizer and UBSan (dev preset), and
-# optimised with warnings as errors (release preset).
+# optimised with warnings as errors (check preset: the release preset's flags without
+# link-time optimisation, whose links of some thirty binaries would take the suite past
+# its 45-minute budget on two cores; release itself is what command 1 builds).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -9,7 +11,7 @@ cd "$root"
 ./deploy/setup.sh
 jobs=$(nproc 2>/dev/null || echo 2)
 
-for preset in dev release; do
+for preset in dev check; do
   echo "== $preset: configure, build, test"
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset" -j "$jobs"

@@ -11,6 +11,7 @@
 #include "shared/aircraft/c172/c172_step.h"
 #include "shared/atmosphere/us_standard_1976.h"
 #include "shared/dynamics/flight_path.h"
+#include "shared/math/bisect.h"
 #include "shared/math/newton.h"
 #include "shared/math/rotation.h"
 #include "shared/math/units.h"
@@ -124,22 +125,8 @@ double BalancedPropeller(const C172Model& model, double throttle, double axial_m
   return 0.5 * (lo + hi);
 }
 
-template <class F>
-std::optional<double> Bisect(F&& f, double lo, double hi) {
-  double f_lo = f(lo);
-  const double f_hi = f(hi);
-  if (!(f_lo * f_hi <= 0.0)) return std::nullopt;
-  for (int i = 0; i < 80 && hi - lo > 1e-13 * std::fmax(1.0, std::fabs(lo)); ++i) {
-    const double mid = 0.5 * (lo + hi);
-    const double f_mid = f(mid);
-    if ((f_mid < 0.0) == (f_lo < 0.0)) {
-      lo = mid;
-      f_lo = f_mid;
-    } else {
-      hi = mid;
-    }
-  }
-  return 0.5 * (lo + hi);
+std::optional<double> Bisect(const auto& f, double lo, double hi) {
+  return math::Bisect(f, lo, hi, 80, 1e-13);
 }
 
 std::string Describe(const C172Model& model, const C172TrimRequest& req, double airspeed) {

@@ -9,6 +9,7 @@
 
 #include "shared/aircraft/f16/f16_engine.h"
 #include "shared/aircraft/f16/f16_step.h"
+#include "shared/math/bisect.h"
 #include "shared/math/newton.h"
 #include "shared/math/rotation.h"
 #include "shared/math/units.h"
@@ -106,22 +107,8 @@ std::array<double, 6> Residuals(const F16Model& model, const Composed& c) {
 }
 
 // Bisection for the root of a function with f(lo) and f(hi) of opposite signs.
-template <class F>
-std::optional<double> Bisect(F&& f, double lo, double hi) {
-  double f_lo = f(lo);
-  const double f_hi = f(hi);
-  if (!(f_lo * f_hi <= 0.0)) return std::nullopt;
-  for (int i = 0; i < 100 && hi - lo > 1e-15 * std::fmax(1.0, std::fabs(lo)); ++i) {
-    const double mid = 0.5 * (lo + hi);
-    const double f_mid = f(mid);
-    if ((f_mid < 0.0) == (f_lo < 0.0)) {
-      lo = mid;
-      f_lo = f_mid;
-    } else {
-      hi = mid;
-    }
-  }
-  return 0.5 * (lo + hi);
+std::optional<double> Bisect(const auto& f, double lo, double hi) {
+  return math::Bisect(f, lo, hi, 100, 1e-15);
 }
 
 double ThrottleCeiling(const F16Model& model, const F16TrimRequest& req) {

@@ -17,6 +17,12 @@ if(SORTIE_SANITIZERS)
   add_compile_options(-fsanitize=${sortie_sanitizer_list} -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${sortie_sanitizer_list})
+  # GCC 12 with AddressSanitizer warns falsely inside libstdc++'s <regex> (GCC bug
+  # 105616: std::function in the regex automaton "may be used uninitialized"). The
+  # optimised presets keep the warning, as errors.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND "address" IN_LIST SORTIE_SANITIZERS)
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # A compiler cache, when the set-up installed one (deploy/packages.txt): rebuilds of an

@@ -13,6 +13,7 @@ sortie_add_test(range_test
     server/range/world_test.cc
     server/range/gunnery_test.cc
     server/range/round_sieve_test.cc
+    server/range/ground_ceiling_test.cc
     server/range/terrain_world_test.cc
     server/range/session_test.cc
     shared/vehicle/vehicle_seam_test.cc

@@ -10,6 +10,7 @@ add_library(sortie_range STATIC
   scoreboard.cc
   weapons.cc
   round_sieve.cc
+  ground_ceiling.cc
   round_sieve_avx2.cc)
 # The World knows the core and nothing of the protocol: it uses the wire's core types
 # (shared/wire/entity_state.h, event.h), which are header-only and protobuf-free.

@@ -1,5 +1,7 @@
 #include "server/range/round_sieve.h"
 
+#include "server/range/ground_ceiling.h"
+
 namespace sortie::range {
 
 #if SORTIE_BALLISTICS_AVX2
@@ -9,16 +11,21 @@ void SieveQuadsAvx2(const SieveQuery& query, std::size_t quads, std::vector<std:
 
 namespace {
 
+// kGrid false: a ceiling of one cell (flat terrain).
+template <bool kGrid>
 bool NeedsLook(const SieveQuery& q, std::size_t i) {
   const weapons::Ballistics::RoundState& r = q.end[i];
-  const std::size_t bit = FilterBit(CellKey(CellIndex(r.x), CellIndex(r.y)));
-  return (q.occupied[bit >> 6] >> (bit & 63) & 1u) != 0 || r.z >= q.ground_down_m ||
+  const std::int64_t north = CellIndex(r.x), east = CellIndex(r.y);
+  const std::size_t bit = FilterBit(CellKey(north, east));
+  return (q.occupied[bit >> 6] >> (bit & 63) & 1u) != 0 ||
+         r.z >= static_cast<double>(kGrid ? q.ground->DownAt(north, east) : q.ground->down_m[0]) ||
          static_cast<std::int64_t>(q.born[i]) <= q.expired_if_born_by;
 }
 
 void SievePortable(const SieveQuery& query, std::size_t first, std::vector<std::uint32_t>& out) {
+  const bool grid = query.ground->down_m.size() > 1;
   for (std::size_t i = first; i < query.count; ++i)
-    if (NeedsLook(query, i)) out.push_back(static_cast<std::uint32_t>(i));
+    if (grid ? NeedsLook<true>(query, i) : NeedsLook<false>(query, i)) out.push_back(static_cast<std::uint32_t>(i));
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // The weapons phase's first cut: of all rounds in flight, the few whose step this tick
 // could end something. A round needs a closer look when its step ends in a horizontal
 // cell some target may reach (an occupancy filter of one bit per cell says so), at or
-// below the ground, or when it has flown its maximum time. Everything else, nearly
+// below the highest ground of its cell, or when it has flown its maximum time. Everything else, nearly
 // every round of a stream far from the targets, costs only this sieve.
 //
 // The cells and the filter are defined here, for the broad phase that fills the filter
@@ -17,14 +17,19 @@
 #include "shared/weapons/ballistics.h"
 
 namespace sortie::range {
+struct GroundCeiling;
+}
+
+namespace sortie::range {
 
 // Wide enough that a target's reach (a few metres to tens of metres) touches one to
 // four cells, small enough that a round in a stream far from every target finds its
 // cell empty.
 inline constexpr double kCellSizeM = 128.0;
 inline constexpr double kPerCell = 1.0 / kCellSizeM;
-// Cell coordinates are clamped to this (a round 270,000 km away shares a cell with
-// others that far: harmless, and the integer conversions stay defined).
+// Cell coordinates are clamped to this (a round 137,000 km away shares a cell with
+// others that far: harmless, and the integer conversions stay defined, in 32 bits for
+// the AVX2 kernel).
 inline constexpr double kMaxCellIndex = 1 << 30;
 
 // The cell (floor of metres / kCellSizeM) a coordinate lies in.
@@ -57,7 +62,9 @@ struct SieveQuery {
   const std::uint64_t* born = nullptr;                   // the step count each was added at
   std::size_t count = 0;
   const std::uint64_t* occupied = nullptr;  // kFilterWords words
-  double ground_down_m = 0.0;               // the ground, as NED down
+  // The ground's highest point per cell (ground_ceiling.h): a round at or below its
+  // cell's ceiling needs a look.
+  const GroundCeiling* ground = nullptr;
   // A round born at or before this has flown its maximum time (-1: none has).
   std::int64_t expired_if_born_by = -1;
 };

@@ -122,8 +122,7 @@ const WeaponsPhase::Cell* WeaponsPhase::FindCell(std::int64_t key) const {
 
 // Inlined into Step's loop over the sieved rounds.
 [[gnu::always_inline]] inline void WeaponsPhase::Collide(std::size_t i, double fraction,
-                                                         const environment::Terrain& terrain, double ceiling_down_m,
-                                                         WeaponsStepResult& out) {
+                                                         const environment::Terrain& terrain, WeaponsStepResult& out) {
   // The earliest thing along the segment from state_[i] to next_[i] wins; a round the
   // sieve passed for its age alone, in an empty cell above the ground, only expires.
   // Steps flown, this one included (read, not written: one stream less per round).
@@ -131,14 +130,18 @@ const WeaponsPhase::Cell* WeaponsPhase::FindCell(std::int64_t key) const {
   const weapons::Ballistics::RoundState& from = state_[i];
   const weapons::Ballistics::RoundState& to = next_[i];
   const double z1 = to.z;
-  const Cell* cell = FindCell(CellKey(CellIndex(to.x), CellIndex(to.y)));
+  const std::int64_t north = CellIndex(to.x), east = CellIndex(to.y);
+  const Cell* cell = FindCell(CellKey(north, east));
   const math::Vec3 p0(from.x, from.y, from.z);
   const math::Vec3 p1(to.x, to.y, z1);
-  // The ground: only a step that ends below the terrain's highest point can meet it, and
-  // it meets it if it ends under the ground there (a step is about a metre, far shorter
-  // than the terrain's grid spacing, so a step cannot pass through a crest and out
-  // again with both ends above it by more than the crest's curvature over a metre).
+  // The ground: only a step that ends below the highest ground of its cell can meet it
+  // (most rounds here are near a target and above the ground: the cell's ceiling spares
+  // them the terrain query), and it meets it if it ends under the ground there (a step
+  // is about a metre, far shorter than the terrain's grid spacing, so a step cannot
+  // pass through a crest and out again with both ends above it by more than the
+  // crest's curvature over a metre).
   double best_t = 2.0;
+  const double ceiling_down_m = ground_.DownAt(north, east);
   if (z1 >= ceiling_down_m && -z1 <= terrain.HeightAt(to.x, to.y)) best_t = terrain.SegmentHit(p0, p1).value_or(1.0);
   if (cell == nullptr && best_t > 1.0) {
     if (age >= max_age_steps_) {
@@ -208,14 +211,18 @@ void WeaponsPhase::Step(const std::vector<Hittable>& hittables, const environmen
   ballistics_.StepMany(state_.data() + settled, next_.data() + settled, new_fraction_.data(), step_s_, n - settled);
 
   // Pass 2, the sieve: the few rounds whose step could end something (round_sieve.h);
-  // for the ground, those below the terrain's highest point.
-  const double ground_down_m = -terrain.MaxHeight();
+  // for the ground, those below the highest point of the ground in their cell.
+  if (ground_of_ != &terrain || ground_checksum_ != terrain.Checksum()) {
+    ground_ = CeilingOf(terrain);
+    ground_of_ = &terrain;
+    ground_checksum_ = terrain.Checksum();
+  }
   SieveQuery sieve;
   sieve.end = next_.data();
   sieve.born = born_.data();
   sieve.count = n;
   sieve.occupied = occupied_.data();
-  sieve.ground_down_m = ground_down_m;
+  sieve.ground = &ground_;
   sieve.expired_if_born_by = steps_ >= max_age_steps_ ? static_cast<std::int64_t>(steps_ - max_age_steps_) : -1;
   SieveRounds(sieve, attention_);
 
@@ -223,7 +230,7 @@ void WeaponsPhase::Step(const std::vector<Hittable>& hittables, const environmen
   // cells hold. Results come in round order.
   retired_.clear();
   for (const std::uint32_t i : attention_)
-    Collide(i, i < settled ? 1.0 : new_fraction_[i - settled], terrain, ground_down_m, out);
+    Collide(i, i < settled ? 1.0 : new_fraction_[i - settled], terrain, out);
 
   // Pass 4: the end of the step becomes the state; retired rounds leave.
   state_.swap(next_);

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "server/range/ground_ceiling.h"
 #include "server/range/target.h"
 #include "shared/environment/terrain.h"
 #include "shared/math/types.h"
@@ -110,8 +111,7 @@ class WeaponsPhase {
   // Round i's step, from state_[i] to next_[i] (flown for `fraction` of the step),
   // against the ground and its cell's candidates: a hit, impact or expiry goes into
   // `out` and the round into retired_.
-  void Collide(std::size_t i, double fraction, const environment::Terrain& terrain, double ceiling_down_m,
-               WeaponsStepResult& out);
+  void Collide(std::size_t i, double fraction, const environment::Terrain& terrain, WeaponsStepResult& out);
   // Drops the rounds listed in retired_ (ascending indices).
   void RemoveRetired();
 
@@ -140,6 +140,11 @@ class WeaponsPhase {
   // cell its step ends in: a candidate it can reach overlaps that cell, because the
   // reach includes the whole step's travel.
   std::vector<Candidate> candidates_;
+  // The sieve's ground: built for the terrain last stepped over (a session's terrain
+  // does not change; a new one is recognised by its address and checksum).
+  GroundCeiling ground_;
+  const environment::Terrain* ground_of_ = nullptr;
+  std::uint64_t ground_checksum_ = 0;
   std::vector<Cell> cells_;                  // power-of-two table of 2^cell_bits_ slots
   int cell_bits_ = 4;
   std::vector<std::uint64_t> occupied_;     // filter: a bit per cell (aliased every 256 cells)

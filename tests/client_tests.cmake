@@ -9,10 +9,11 @@ sortie_add_test(client_test
     client/link/endpoint_test.cc
     client/link/link_test.cc
     client/link/link_fault_test.cc
+    client/link/prediction_link_test.cc
     client/bot/pattern_test.cc
     client/bot/bot_test.cc
     client/ctl/ctl_test.cc
-  LIBS sortie_link sortie_bot_cli
+  LIBS sortie_link sortie_client_view sortie_bot_cli
   LABELS integration)
 target_compile_definitions(client_test PRIVATE
   SORTIE_SERVER_PATH="$<TARGET_FILE:sortie-server>"
@@ -25,3 +26,9 @@ add_dependencies(client_test sortie-server sortie-bot sortie-ctl)
 sortie_add_test(bot_flight_test
   SOURCES client/bot/circuit_test.cc client/bot/strafe_wind_test.cc
   LIBS sortie_range sortie_bot_cli)
+
+# The own aircraft's prediction against the server's World over a simulated network
+# (no sockets, no wall clock), and the state packing it rests on.
+sortie_add_test(prediction_test
+  SOURCES client/link/own_prediction_test.cc
+  LIBS sortie_client_view sortie_server_net)

@@ -6,6 +6,7 @@ sortie_add_test(wire_test
     shared/wire/framing_test.cc
     shared/wire/entity_codec_test.cc
     shared/wire/event_codec_test.cc
+    shared/wire/pilot_input_codec_test.cc
   LIBS sortie_wire)
 
 sortie_add_test(range_test

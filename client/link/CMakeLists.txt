@@ -2,3 +2,8 @@
 # requests matched to replies, inputs, snapshots, measurements).
 add_library(sortie_link STATIC link.cc histogram.cc endpoint.cc)
 target_link_libraries(sortie_link PUBLIC sortie_wire Boost::headers Threads::Threads spdlog::spdlog)
+
+# sortie_client_view: what a station makes of its link: the own aircraft predicted with
+# the vehicle models of the core (and, with it, the decoded world view).
+add_library(sortie_client_view STATIC own_prediction.cc)
+target_link_libraries(sortie_client_view PUBLIC sortie_link)

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "shared/wire/framing.h"
+#include "shared/wire/pilot_input_codec.h"
 
 namespace sortie::link {
 
@@ -69,6 +70,8 @@ const char* BodyName(BodyCase body) {
       return "CommandAck";
     case v1::ServerMessage::kScores:
       return "Scores";
+    case v1::ServerMessage::kOwnState:
+      return "OwnVehicleState";
     case v1::ServerMessage::BODY_NOT_SET:
       break;
   }
@@ -192,6 +195,7 @@ struct Link::Core : std::enable_shared_from_this<Link::Core> {
   LinkStats stats;
   std::function<void(const v1::Snapshot&)> on_snapshot;
   std::function<void(const v1::EventBatch&)> on_events;
+  std::function<void(const v1::OwnVehicleState&)> on_own_state;
   std::function<void(const LinkError&)> on_error;
 
   // Runs `f` later on the io thread, unless the Link is destroyed by then.
@@ -456,6 +460,9 @@ void Link::Core::Dispatch(v1::ServerMessage& m) {
       return OnSnapshot(m.snapshot());
     case v1::ServerMessage::kEvents:
       return OnEvents(m.events());
+    case v1::ServerMessage::kOwnState:
+      if (on_own_state && !destroyed) on_own_state(m.own_state());
+      return;
     case v1::ServerMessage::kError: {
       const LinkError e = Refused(m.error());
       if (e.fatal) return Fail(e);
@@ -591,11 +598,21 @@ void Link::Core::Destroy() {
     self->pending.clear();
     self->on_snapshot = nullptr;
     self->on_events = nullptr;
+    self->on_own_state = nullptr;
     self->on_error = nullptr;
   });
 }
 
 // ---- Link
+
+control::PilotControls ControlsOf(const Input& input) {
+  control::PilotControls c;
+  c.stick = {input.stick_roll, input.stick_pitch, input.stick_yaw, input.throttle};
+  c.brake_left = input.brake_left;
+  c.brake_right = input.brake_right;
+  c.buttons = input.buttons;
+  return c;
+}
 
 Link::Link(asio::io_context& io, LinkOptions options)
     : io_(io), core_(std::make_shared<Core>(io, options)) {}
@@ -746,14 +763,7 @@ Result<std::uint32_t> Link::SendInput(const Input& input) {
   const std::uint32_t sequence = c.next_sequence++;
   p->set_sequence(sequence);
   p->set_client_time_us(ClientTimeUs());
-  p->set_stick_roll(static_cast<float>(input.stick_roll));
-  p->set_stick_pitch(static_cast<float>(input.stick_pitch));
-  p->set_stick_yaw(static_cast<float>(input.stick_yaw));
-  p->set_throttle(static_cast<float>(input.throttle));
-  p->set_trigger(input.trigger);
-  p->set_buttons(input.buttons);
-  p->set_brake_left(static_cast<float>(input.brake_left));
-  p->set_brake_right(static_cast<float>(input.brake_right));
+  wire::EncodePilotControls(ControlsOf(input), input.trigger, *p);
   if (!c.Send(m)) return std::unexpected(*c.failure);
   ++c.stats.inputs_sent;
   // Without an aircraft no snapshot will ever acknowledge it (the server refuses it).
@@ -776,6 +786,9 @@ void Link::SetSnapshotHandler(std::function<void(const v1::Snapshot&)> handler) 
 }
 void Link::SetEventHandler(std::function<void(const v1::EventBatch&)> handler) {
   core_->on_events = std::move(handler);
+}
+void Link::SetOwnStateHandler(std::function<void(const v1::OwnVehicleState&)> handler) {
+  core_->on_own_state = std::move(handler);
 }
 void Link::SetErrorHandler(std::function<void(const LinkError&)> handler) {
   core_->on_error = std::move(handler);

@@ -27,6 +27,7 @@
 
 #include "client/link/histogram.h"
 #include "server/net/asio.h"
+#include "shared/control/pilot_controls.h"
 #include "shared/common/error.h"
 #include "sortie/v1/sortie.pb.h"
 
@@ -156,6 +157,8 @@ class Link {
   // and event references are valid during the call only.
   void SetSnapshotHandler(std::function<void(const v1::Snapshot&)> handler);
   void SetEventHandler(std::function<void(const v1::EventBatch&)> handler);
+  // A trainee's own aircraft exactly, after each snapshot (for prediction).
+  void SetOwnStateHandler(std::function<void(const v1::OwnVehicleState&)> handler);
   // An ErrorReply that answers no pending request (e.g. about an input), or the end of
   // the connection for any reason other than Close(): lost, malformed data, a fatal
   // reply. Called at most once with fatal = true; the link is closed by then.
@@ -203,6 +206,9 @@ class Link {
   boost::asio::io_context& io_;
   std::shared_ptr<Core> core_;  // shared with the pending asynchronous operations
 };
+
+// The pilot's controls an input carries (the trigger aside).
+control::PilotControls ControlsOf(const Input& input);
 
 // The entity with `entity_id` in `snapshot`, or null.
 const v1::EntityState* FindEntity(const v1::Snapshot& snapshot, std::uint32_t entity_id);

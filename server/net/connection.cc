@@ -59,6 +59,7 @@ void Connection::SendReliable(Frame frame) {
     reliable_.clear();
     reliable_bytes_ = 0;
     snapshot_.reset();
+    own_state_.reset();
     Fail(v1::ERROR_CODE_QUEUE_OVERFLOW,
          "client did not read: more than " + std::to_string(limits_.max_queued_bytes) + " bytes queued");
     return;
@@ -71,6 +72,13 @@ void Connection::SendSnapshot(Frame frame) {
   if (closed_ || close_after_flush_) return;
   if (snapshot_) ++stats_.snapshots_replaced;
   snapshot_ = std::move(frame);
+  WriteMore();
+}
+
+void Connection::SendOwnState(Frame frame) {
+  if (closed_ || close_after_flush_) return;
+  if (own_state_) ++stats_.own_states_replaced;
+  own_state_ = std::move(frame);
   WriteMore();
 }
 
@@ -90,6 +98,7 @@ void Connection::CloseAfterFlush(const std::string& reason) {
   close_after_flush_ = true;
   close_reason_ = reason;
   snapshot_.reset();
+  own_state_.reset();
   // A peer that does not read must not keep the connection forever.
   flush_deadline_.expires_after(std::chrono::seconds(1));
   flush_deadline_.async_wait([self = shared_from_this()](const boost::system::error_code& ec) {
@@ -100,7 +109,8 @@ void Connection::CloseAfterFlush(const std::string& reason) {
 
 void Connection::WriteMore() {
   if (writing_ || closed_) return;
-  // Everything reliable first, in order, then the newest snapshot, in one gathered write.
+  // Everything reliable first, in order, then the newest snapshot and own state, in one
+  // gathered write.
   in_flight_.clear();
   while (!reliable_.empty()) {
     reliable_bytes_ -= reliable_.front()->size();
@@ -111,6 +121,11 @@ void Connection::WriteMore() {
     in_flight_.push_back(std::move(snapshot_));
     snapshot_.reset();
     ++stats_.snapshots_sent;
+  }
+  if (own_state_) {
+    in_flight_.push_back(std::move(own_state_));
+    own_state_.reset();
+    ++stats_.own_states_sent;
   }
   if (in_flight_.empty()) {
     if (close_after_flush_) Close(close_reason_);
@@ -141,6 +156,7 @@ void Connection::Close(const std::string& reason) {
   socket_.close(ignored);
   reliable_.clear();
   snapshot_.reset();
+  own_state_.reset();
   handler_.OnClosed(*this, reason);
 }
 

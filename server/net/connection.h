@@ -37,6 +37,8 @@ struct ConnectionStats {
   std::uint64_t frames_received = 0;
   std::uint64_t snapshots_sent = 0;
   std::uint64_t snapshots_replaced = 0;  // superseded before they could be sent
+  std::uint64_t own_states_sent = 0;
+  std::uint64_t own_states_replaced = 0;
 };
 
 class Connection : public std::enable_shared_from_this<Connection> {
@@ -54,6 +56,9 @@ class Connection : public std::enable_shared_from_this<Connection> {
   void Start();
   void SendReliable(Frame frame);
   void SendSnapshot(Frame frame);
+  // The trainee's own vehicle state (OwnVehicleState): like a snapshot, a newer one
+  // replaces one not yet sent; it goes out right after the snapshot it belongs to.
+  void SendOwnState(Frame frame);
   // Sends an ErrorReply marked fatal (echoing `request_id`), then closes.
   void Fail(v1::ErrorCode code, const std::string& message, std::uint32_t request_id = 0);
   // Sends what is queued (within a second), then closes.
@@ -87,6 +92,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
   std::deque<Frame> reliable_;
   std::size_t reliable_bytes_ = 0;
   Frame snapshot_;
+  Frame own_state_;
   std::vector<Frame> in_flight_;  // what the current write sends (kept alive until it completes)
   bool writing_ = false;
   bool close_after_flush_ = false;

@@ -31,15 +31,19 @@ struct Outbound {
     bool instructors_only = false;
   };
 
-  // Applied in this order: replies, memberships, broadcasts (a Joined reply precedes
-  // the first snapshot a new member receives).
+  // Applied in this order: replies, memberships, broadcasts, own states (a Joined reply
+  // precedes the first snapshot a new member receives).
   std::vector<Reply> replies;
   std::vector<Membership> memberships;
   std::vector<Broadcast> broadcasts;
+  // Each trainee's own vehicle state, after the broadcasts (it follows its snapshot).
+  std::vector<Reply> own_states;
   // The session list for Welcome and ListSessions, when it changed.
   std::shared_ptr<const std::vector<v1::SessionSummary>> summaries;
 
-  bool Empty() const { return replies.empty() && memberships.empty() && broadcasts.empty() && !summaries; }
+  bool Empty() const {
+    return replies.empty() && memberships.empty() && broadcasts.empty() && own_states.empty() && !summaries;
+  }
 };
 
 }  // namespace sortie::server

@@ -15,6 +15,7 @@
 #include "server/range/spawn.h"
 #include "shared/control/pilot_controls.h"
 #include "shared/math/units.h"
+#include "shared/wire/pilot_input_codec.h"
 
 namespace sortie::server {
 
@@ -384,12 +385,7 @@ void RangeServer::OnFrame(Connection& c, std::string_view payload) {
         return ReplyError(c, rid, v1::ERROR_CODE_NOT_IN_SESSION,
                           "no aircraft to fly: join a session first (or the aircraft was removed)");
       const v1::PilotInput& p = m.pilot_input();
-      control::PilotControls given;
-      given.stick = {p.stick_roll(), p.stick_pitch(), p.stick_yaw(), p.throttle()};
-      given.brake_left = p.brake_left();
-      given.brake_right = p.brake_right();
-      given.buttons = p.buttons();
-      const auto controls = control::ValidatePilotControls(given);
+      const auto controls = control::ValidatePilotControls(wire::DecodePilotControls(p));
       if (!controls) return ReplyError(c, rid, v1::ERROR_CODE_INVALID_INPUT, Describe(controls.error()));
       return Forward(c, rid, InputRequest{range::PilotInput{p.sequence(), *controls, p.trigger()}});
     }
@@ -470,6 +466,10 @@ void RangeServer::Apply(Outbound out) {
       else
         it->second->SendReliable(b.frame);
     }
+  }
+  for (Outbound::Reply& r : out.own_states) {
+    const auto it = connections_.find(r.connection);
+    if (it != connections_.end()) it->second->SendOwnState(std::move(r.frame));
   }
   if (out.summaries) summaries_ = std::move(out.summaries);
 }

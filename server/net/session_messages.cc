@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "shared/math/units.h"
+#include "shared/vehicle/state_pack.h"
 #include "shared/wire/entity_codec.h"
 #include "shared/wire/event_codec.h"
 #include "shared/wire/framing.h"
@@ -156,6 +157,23 @@ EventMessages EncodeEvents(const range::RangeSession& session, const std::vector
         DescribeTarget(*t, session.GetWorld().Assets(), *encoded->mutable_entity_info());
   }
   return out;
+}
+
+Frame EncodeOwnState(const range::World& world, const range::Aircraft& a, v1::ServerMessage& scratch) {
+  v1::OwnVehicleState& own = *scratch.mutable_own_state();
+  own.set_entity_id(a.id);
+  own.set_tick(world.CurrentTick());
+  own.set_type(static_cast<v1::AircraftType>(vehicle::InfoOf(a.type).wire_type));
+  own.set_last_input_sequence(a.has_input ? a.input.sequence : 0);
+  own.set_input_arrived_tick(a.last_input_tick);
+  own.set_frozen(a.frozen);
+  own.set_input_stale(world.InputStale(a));
+  own.clear_wind_ned_mps();
+  for (int i = 0; i < 3; ++i) own.add_wind_ned_mps(a.wind_ned_mps[i]);
+  static thread_local std::vector<double> packed;
+  vehicle::WithVehicle(a.type, [&]<class V>() { vehicle::PackState<V>(*world.StateOf<V>(a.id), packed); });
+  own.mutable_state()->Assign(packed.begin(), packed.end());
+  return EncodeFrame(scratch);
 }
 
 }  // namespace sortie::server

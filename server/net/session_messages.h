@@ -39,6 +39,10 @@ class SnapshotEncoder {
   v1::ServerMessage scratch_;
 };
 
+// A trainee's own aircraft, exactly (OwnVehicleState), for its station's prediction.
+// One small message per trainee per snapshot; `scratch` keeps its memory between calls.
+Frame EncodeOwnState(const range::World& world, const range::Aircraft& aircraft, v1::ServerMessage& scratch);
+
 // A batch of events as two messages: for every member, and for the instructors only
 // (recorder failures concern whoever runs the session). A message with no events is
 // not to be sent.

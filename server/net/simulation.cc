@@ -246,6 +246,9 @@ void Simulation::OnResume(ConnectionId from, std::uint32_t request_id, const Res
   client.session = orphan.session;
   client.entity = orphan.entity;
   client.resume_token = request.resume_token;
+  // The new connection counts its inputs from 1: without this its stick would be
+  // ignored until its sequence passed the old connection's.
+  s->second->GetWorld().RestartInputSequence(orphan.entity);
   s->second->GetWorld().AddEvent(range::EventType::kReconnected, orphan.entity, client.name + " reconnected");
   v1::ServerMessage reply;
   *reply.mutable_joined()->mutable_session() = DescribeSession(*s->second, false);
@@ -534,6 +537,13 @@ void Simulation::PublishSnapshot(range::RangeSession& session) {
   ++stats_.snapshots_published;
   stats_.snapshot_bytes += frame->size();
   outbound_.broadcasts.push_back({session.Id(), std::move(frame), true, false});
+  // Each trainee's own aircraft, exactly, for its station's prediction.
+  const range::World& world = session.GetWorld();
+  for (const auto& [connection, client] : clients_) {
+    if (client.session != session.Id() || client.entity == 0) continue;
+    if (const range::Aircraft* a = world.Find(client.entity))
+      outbound_.own_states.push_back({connection, EncodeOwnState(world, *a, own_state_scratch_), false});
+  }
 }
 
 void Simulation::RecordSamples(range::RangeSession& session) {

@@ -125,6 +125,7 @@ class Simulation {
   bool summaries_dirty_ = true;
   SimulationStats stats_;
   SnapshotEncoder snapshots_;
+  v1::ServerMessage own_state_scratch_;  // reused by every own-state encoding
 };
 
 }  // namespace sortie::server

@@ -149,11 +149,19 @@ bool World::RemoveAircraft(EntityId id, std::string_view reason) {
 bool World::SubmitInput(EntityId id, const PilotInput& input) {
   Aircraft* a = FindMutable(id);
   if (!a) return false;
-  if (a->has_input && input.sequence <= a->input.sequence) return false;  // stale or duplicate
+  // Stale or duplicate (sequence 0 after a restart: anything from 1 on is new).
+  if (a->has_input && input.sequence <= a->input.sequence) return false;
   a->input = input;
   a->has_input = true;
   a->last_input_tick = tick_;
   a->held_throttle = input.controls.stick.throttle;
+  return true;
+}
+
+bool World::RestartInputSequence(EntityId id) {
+  Aircraft* a = FindMutable(id);
+  if (!a) return false;
+  a->input.sequence = 0;
   return true;
 }
 

@@ -124,6 +124,13 @@ class World {
   // Mailbox: the latest input wins; one whose sequence is not newer than the last
   // received is ignored (returns false). Takes effect at the next Step.
   bool SubmitInput(EntityId id, const PilotInput& input);
+  // A new connection took the aircraft over (a resumed trainee): its inputs count from
+  // 1 again, so the next input is accepted whatever its sequence. The input in force
+  // stays until then. False if there is no such aircraft.
+  bool RestartInputSequence(EntityId id);
+  // Whether the aircraft's input has gone stale (none for the input timeout): it flies
+  // neutral controls with the throttle held and the brakes on.
+  bool InputStale(const Aircraft& aircraft) const;
 
   bool SetFrozen(EntityId id, bool frozen);
   // Sets the session's weather (event kWeather naming wind, turbulence and seed); every
@@ -203,7 +210,6 @@ class World {
   // The controls that fly this tick: the input, or neutral with the throttle held and
   // the brakes on once it is stale.
   control::PilotControls ControlsNow(const Aircraft& aircraft) const;
-  bool InputStale(const Aircraft& aircraft) const;
   // The air at the aircraft: steady wind at its height over the terrain plus its gusts
   // (which advance one tick); a fault if the gust filter met a non-finite input.
   std::expected<math::Vec3, Fault> AirAt(Aircraft& aircraft);

@@ -27,8 +27,9 @@ sortie_add_test(bot_flight_test
   SOURCES client/bot/circuit_test.cc client/bot/strafe_wind_test.cc
   LIBS sortie_range sortie_bot_cli)
 
-# The own aircraft's prediction against the server's World over a simulated network
-# (no sockets, no wall clock), and the state packing it rests on.
+# The station's world view over a World's snapshots and the own aircraft's prediction
+# against the World over a simulated network (no sockets, no wall clock), and the state
+# packing the prediction rests on.
 sortie_add_test(prediction_test
-  SOURCES client/link/own_prediction_test.cc
+  SOURCES client/link/own_prediction_test.cc client/link/world_view_test.cc
   LIBS sortie_client_view sortie_server_net)

@@ -152,9 +152,13 @@ EventMessages EncodeEvents(const range::RangeSession& session, const std::vector
     v1::ServerMessage& to = e.type == range::EventType::kRecorderError ? out.instructors : out.all;
     v1::Event* encoded = to.mutable_events()->add_events();
     wire::EncodeEvent(e, *encoded);
+    // What a newcomer is, so that members learn it without asking.
     if (e.type == range::EventType::kTargetPlaced)
       if (const range::Target* t = session.GetWorld().FindTarget(e.entity))
         DescribeTarget(*t, session.GetWorld().Assets(), *encoded->mutable_entity_info());
+    if (e.type == range::EventType::kJoined)
+      if (const range::Aircraft* a = session.GetWorld().Find(e.entity))
+        DescribeAircraft(*a, range::kDefaultAircraftHealth, *encoded->mutable_entity_info());
   }
   return out;
 }

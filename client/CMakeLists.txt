@@ -1,5 +1,7 @@
-# The client programs: the shared connection (link/), the scripted pilots (bot/) and
-# the instructor's command line (ctl/). Stations and the motion platform come later.
+# The client programs: the shared connection and the station's view of the world
+# (link/), the scripted pilots (bot/), the instructor's command line (ctl/) and the
+# cockpit station (station/). The motion platform comes later.
 add_subdirectory(link)
 add_subdirectory(bot)
 add_subdirectory(ctl)
+add_subdirectory(station)

@@ -22,3 +22,8 @@ find_package(GDAL REQUIRED)                          # libgdal-dev (DEM loading,
 # another package (zipcmp, zipmerge), which Debian ships apart.
 pkg_check_modules(libzip REQUIRED IMPORTED_TARGET libzip)
 find_package(Threads REQUIRED)
+# sortie-station (client/station): window, input and audio, OpenGL, HUD, screenshots.
+pkg_check_modules(SDL2 REQUIRED IMPORTED_TARGET sdl2)       # libsdl2-dev
+pkg_check_modules(epoxy REQUIRED IMPORTED_TARGET epoxy)     # libepoxy-dev
+pkg_check_modules(imgui REQUIRED IMPORTED_TARGET imgui)     # libimgui-dev (its SDL2 and OpenGL3 backends included)
+pkg_check_modules(stb REQUIRED IMPORTED_TARGET stb)         # libstb-dev

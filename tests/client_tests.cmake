@@ -33,3 +33,9 @@ sortie_add_test(bot_flight_test
 sortie_add_test(prediction_test
   SOURCES client/link/own_prediction_test.cc client/link/world_view_test.cc
   LIBS sortie_client_view sortie_server_net)
+
+# The station's rendering in a real offscreen OpenGL context (SDL's offscreen driver on
+# Mesa's llvmpipe; no display), and the sun's position.
+sortie_add_test(station_render_test
+  SOURCES client/station/render_test.cc support/no_dlclose.cc
+  LIBS sortie_station_view)

@@ -1,0 +1,409 @@
+#include "client/station/scene_renderer.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace sortie::station {
+namespace {
+
+// ---- Shaders. Range coordinates throughout (north, east, down); the camera at the
+// origin of what is drawn.
+
+constexpr const char* kSkyVertex = R"(#version 330 core
+out vec2 ndc;
+void main() {
+  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2)) * 2.0 - 1.0;
+  ndc = p;
+  gl_Position = vec4(p, 1.0, 1.0);
+}
+)";
+
+// The colour of the sky along a ray (and of the haze below the horizon), shared by the
+// sky and by everything that fades into it.
+constexpr const char* kSkyColour = R"(
+uniform vec3 sun;  // towards the sun
+const vec3 zenith = vec3(0.20, 0.40, 0.80);
+const vec3 horizon = vec3(0.60, 0.74, 0.92);
+const vec3 haze = vec3(0.64, 0.66, 0.62);
+vec3 SkyColour(vec3 d) {
+  float up = -d.z;
+  vec3 c = up >= 0.0 ? mix(horizon, zenith, pow(clamp(up, 0.0, 1.0), 0.6)) : haze;
+  // Dusk: the sky warms and darkens as the sun nears and passes the horizon.
+  float sun_up = -sun.z;
+  float day = smoothstep(-0.12, 0.25, sun_up);
+  vec3 dusk = mix(vec3(0.05, 0.06, 0.12), vec3(0.85, 0.45, 0.25), smoothstep(-0.12, 0.0, sun_up));
+  c = mix(dusk * (up >= 0.0 ? 1.0 : 0.7), c, day);
+  float toward = max(dot(d, sun), 0.0);
+  if (up >= -0.02) c += vec3(1.0, 0.8, 0.5) * (0.25 * pow(toward, 32.0) + (toward > 0.99996 ? 4.0 : 0.0));
+  return c;
+}
+)";
+
+constexpr const char* kSkyFragment = R"(
+in vec2 ndc;
+out vec4 colour;
+uniform mat4 clip_to_ned;
+void main() {
+  vec4 p = clip_to_ned * vec4(ndc, 1.0, 1.0);
+  colour = vec4(SkyColour(normalize(p.xyz / p.w)), 1.0);
+}
+)";
+
+constexpr const char* kLitVertex = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec3 vertex_colour;
+uniform mat4 model;  // to range axes, relative to the camera
+uniform mat4 view_projection;
+uniform vec3 tint;
+out vec3 relative;
+out vec3 world_normal;
+out vec3 base;
+void main() {
+  vec4 p = model * vec4(position, 1.0);
+  relative = p.xyz;
+  world_normal = mat3(model) * normal;
+  base = vertex_colour * tint;
+  gl_Position = view_projection * p;
+}
+)";
+
+constexpr const char* kLitFragment = R"(
+in vec3 relative;
+in vec3 world_normal;
+in vec3 base;
+out vec4 colour;
+uniform float visibility;
+void main() {
+  vec3 n = normalize(world_normal);
+  float day = smoothstep(-0.12, 0.25, -sun.z);
+  float light = 0.35 + 0.65 * max(dot(n, sun), 0.0) * day;
+  vec3 lit = base * light * mix(0.25, 1.0, day);
+  float distance = length(relative);
+  float clear = exp(-3.0 * distance / visibility);
+  colour = vec4(mix(SkyColour(normalize(relative) * vec3(1.0, 1.0, 0.0) + vec3(0.0, 0.0, 0.001)), lit, clear), 1.0);
+}
+)";
+
+constexpr const char* kLineVertex = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 line_colour;
+uniform mat4 view_projection;
+out vec3 c;
+void main() {
+  c = line_colour;
+  gl_Position = view_projection * vec4(position, 1.0);
+}
+)";
+
+constexpr const char* kLineFragment = R"(#version 330 core
+in vec3 c;
+out vec4 colour;
+void main() { colour = vec4(c, 1.0); }
+)";
+
+std::expected<GLuint, Error> Compile(GLenum kind, const std::string& source, const char* what) {
+  const GLuint s = glCreateShader(kind);
+  const char* text = source.c_str();
+  glShaderSource(s, 1, &text, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (ok) return s;
+  char log[2048];
+  glGetShaderInfoLog(s, sizeof log, nullptr, log);
+  glDeleteShader(s);
+  return std::unexpected(Error{std::string(what) + " shader does not compile: " + log});
+}
+
+std::expected<GLuint, Error> Link(const std::string& vertex, const std::string& fragment, const char* what) {
+  auto v = Compile(GL_VERTEX_SHADER, vertex, what);
+  if (!v) return std::unexpected(v.error());
+  auto f = Compile(GL_FRAGMENT_SHADER, fragment, what);
+  if (!f) return std::unexpected(f.error());
+  const GLuint p = glCreateProgram();
+  glAttachShader(p, *v);
+  glAttachShader(p, *f);
+  glLinkProgram(p);
+  glDeleteShader(*v);
+  glDeleteShader(*f);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (ok) return p;
+  char log[2048];
+  glGetProgramInfoLog(p, sizeof log, nullptr, log);
+  glDeleteProgram(p);
+  return std::unexpected(Error{std::string(what) + " program does not link: " + log});
+}
+
+// Interleaved position, normal, colour.
+struct Vertex {
+  float p[3], n[3], c[3];
+};
+
+void Upload(GLuint& vao, GLuint& vbo, const std::vector<Vertex>& vertices) {
+  if (!vao) glGenVertexArrays(1, &vao);
+  if (!vbo) glGenBuffers(1, &vbo);
+  glBindVertexArray(vao);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)), vertices.data(),
+               GL_STATIC_DRAW);
+  for (GLuint i = 0; i < 3; ++i) {
+    glEnableVertexAttribArray(i);
+    glVertexAttribPointer(i, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                          reinterpret_cast<const void*>(static_cast<std::uintptr_t>(i * 3 * sizeof(float))));
+  }
+}
+
+Vertex MakeVertex(const math::Vec3& p, const math::Vec3& n, const Eigen::Vector3f& c) {
+  return Vertex{{static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())},
+                {static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())},
+                {c.x(), c.y(), c.z()}};
+}
+
+Eigen::Vector3f GroundColour(environment::Surface surface, double height_m, double slope) {
+  switch (surface) {
+    case environment::Surface::kWater:
+      return {0.16f, 0.30f, 0.45f};
+    case environment::Surface::kRunway:
+      return {0.25f, 0.25f, 0.26f};
+    default:
+      break;
+  }
+  // Grass in the valleys, drier and rockier up the hills and on steep slopes.
+  const float up = static_cast<float>(std::clamp((height_m - 200.0) / 1500.0, 0.0, 1.0));
+  const float steep = static_cast<float>(std::clamp(slope * 2.0, 0.0, 1.0));
+  const Eigen::Vector3f grass(0.30f, 0.42f, 0.20f), dry(0.48f, 0.44f, 0.30f), rock(0.45f, 0.43f, 0.40f);
+  return (grass * (1 - up) + dry * up) * (1 - steep) + rock * steep;
+}
+
+// A flat rectangle at height `down` (NED z), given by its centre line.
+void AddStrip(std::vector<Vertex>& out, const math::Vec3& from, const math::Vec3& along, double length,
+              double width, const Eigen::Vector3f& colour) {
+  const math::Vec3 side = math::Vec3(-along.y(), along.x(), 0.0) * (0.5 * width);
+  const math::Vec3 a = from - side, b = from + side, c = from + length * along + side, d = from + length * along - side;
+  const math::Vec3 up(0.0, 0.0, -1.0);
+  for (const math::Vec3& p : {a, b, c, a, c, d}) out.push_back(MakeVertex(p, up, colour));
+}
+
+}  // namespace
+
+std::expected<std::unique_ptr<SceneRenderer>, Error> SceneRenderer::Create(const environment::Terrain& terrain) {
+  std::unique_ptr<SceneRenderer> r(new SceneRenderer);
+  if (auto built = r->Build(terrain); !built) return std::unexpected(built.error());
+  return r;
+}
+
+SceneRenderer::~SceneRenderer() {
+  const auto free = [](Buffer& b) {
+    if (b.vbo) glDeleteBuffers(1, &b.vbo);
+    if (b.ebo) glDeleteBuffers(1, &b.ebo);
+    if (b.vao) glDeleteVertexArrays(1, &b.vao);
+  };
+  free(terrain_);
+  free(runways_);
+  free(lines_);
+  for (auto& [name, b] : meshes_) free(b);
+  if (empty_vao_) glDeleteVertexArrays(1, &empty_vao_);
+  for (GLuint p : {sky_program_, lit_program_, line_program_})
+    if (p) glDeleteProgram(p);
+}
+
+std::expected<void, Error> SceneRenderer::Build(const environment::Terrain& terrain) {
+  const std::string header = "#version 330 core\n";
+  auto sky = Link(kSkyVertex, header + kSkyColour + kSkyFragment, "sky");
+  if (!sky) return std::unexpected(sky.error());
+  sky_program_ = *sky;
+  auto lit = Link(kLitVertex, header + kSkyColour + kLitFragment, "lit");
+  if (!lit) return std::unexpected(lit.error());
+  lit_program_ = *lit;
+  auto line = Link(kLineVertex, kLineFragment, "line");
+  if (!line) return std::unexpected(line.error());
+  line_program_ = *line;
+  glGenVertexArrays(1, &empty_vao_);
+
+  // The ground.
+  std::vector<Vertex> vertices;
+  std::vector<GLuint> indices;
+  int rows = 0, cols = 0;
+  if (terrain.IsFlat()) {
+    // A square of 80 km at 1 km spacing, moved with the camera (snapped to its spacing).
+    flat_ = true;
+    flat_height_m_ = terrain.MaxHeight();
+    rows = cols = 81;
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c) {
+        const Eigen::Vector3f colour = GroundColour(environment::Surface::kGrass, flat_height_m_, 0.0) *
+                                       (((r + c) % 2) ? 1.0f : 0.93f);  // a faint checker for motion
+        vertices.push_back(MakeVertex(math::Vec3(r * flat_spacing_m_, c * flat_spacing_m_, 0.0),
+                                      math::Vec3(0.0, 0.0, -1.0), colour));
+      }
+  } else {
+    // The height grid, thinned to at most 400 samples a side (25 m grids over 10 km).
+    flat_ = false;
+    const environment::HeightGrid& g = terrain.Grid();
+    const int stride = std::max(1, std::max(g.rows, g.cols) / 400);
+    rows = (g.rows - 1) / stride + 1;
+    cols = (g.cols - 1) / stride + 1;
+    const double spacing = g.spacing_m * stride;
+    terrain_.origin_ned_m = math::Vec3(g.north0_m, g.east0_m, 0.0);
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c) {
+        const double n = g.north0_m + r * spacing, e = g.east0_m + c * spacing;
+        const environment::TerrainPoint t = terrain.At(n, e);
+        const double slope = std::sqrt(std::max(0.0, 1.0 - t.normal_ned.z() * t.normal_ned.z()));
+        vertices.push_back(MakeVertex(math::Vec3(r * spacing, c * spacing, -t.height_m), t.normal_ned,
+                                      GroundColour(t.surface == environment::Surface::kRunway ? environment::Surface::kGrass
+                                                                                              : t.surface,
+                                                   t.height_m, slope)));
+      }
+  }
+  for (int r = 0; r + 1 < rows; ++r)
+    for (int c = 0; c + 1 < cols; ++c) {
+      const GLuint i = static_cast<GLuint>(r * cols + c);
+      const GLuint right = i + 1, up = i + static_cast<GLuint>(cols), diagonal = up + 1;
+      indices.insert(indices.end(), {i, up, diagonal, i, diagonal, right});
+    }
+  Upload(terrain_.vao, terrain_.vbo, vertices);
+  glGenBuffers(1, &terrain_.ebo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, terrain_.ebo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(GLuint)), indices.data(),
+               GL_STATIC_DRAW);
+  terrain_.count = static_cast<GLsizei>(indices.size());
+
+  // Runways: asphalt, a dashed centre line, threshold bars (drawn just above the ground).
+  std::vector<Vertex> runway;
+  for (const environment::Runway& r : terrain.Runways()) {
+    const math::Vec3 along(std::cos(r.heading_rad), std::sin(r.heading_rad), 0.0);
+    const math::Vec3 start(r.threshold_north_m, r.threshold_east_m, -r.elevation_m - 0.05);
+    AddStrip(runway, start, along, r.length_m, r.width_m, {0.22f, 0.22f, 0.23f});
+    const math::Vec3 marks = start + math::Vec3(0.0, 0.0, -0.02);
+    for (double at = 60.0; at + 30.0 < r.length_m - 60.0; at += 60.0)
+      AddStrip(runway, marks + at * along, along, 30.0, 0.9, {0.9f, 0.9f, 0.9f});
+    const math::Vec3 side(-along.y(), along.x(), 0.0);
+    for (int bar = -3; bar <= 3; ++bar) {
+      if (bar == 0) continue;
+      const math::Vec3 offset = side * (bar * r.width_m / 8.0);
+      AddStrip(runway, marks + 6.0 * along + offset, along, 30.0, 1.8, {0.9f, 0.9f, 0.9f});
+      AddStrip(runway, marks + (r.length_m - 36.0) * along + offset, along, 30.0, 1.8, {0.9f, 0.9f, 0.9f});
+    }
+  }
+  if (!runway.empty()) {
+    Upload(runways_.vao, runways_.vbo, runway);
+    runways_.count = static_cast<GLsizei>(runway.size());
+  }
+  glGenVertexArrays(1, &lines_.vao);
+  glGenBuffers(1, &lines_.vbo);
+  return {};
+}
+
+void SceneRenderer::AddMesh(const std::string& name, const geometry::TriangleMesh& mesh) {
+  std::vector<Vertex> vertices;
+  vertices.reserve(mesh.Triangles().size() * 3);
+  const Eigen::Vector3f white(1.0f, 1.0f, 1.0f);
+  for (const auto& t : mesh.Triangles()) {
+    const math::Vec3& a = mesh.Vertices()[t.a];
+    const math::Vec3& b = mesh.Vertices()[t.b];
+    const math::Vec3& c = mesh.Vertices()[t.c];
+    const math::Vec3 n = (b - a).cross(c - a).normalized();
+    for (const math::Vec3* p : {&a, &b, &c}) vertices.push_back(MakeVertex(*p, n, white));
+  }
+  Buffer& buffer = meshes_[name];
+  Upload(buffer.vao, buffer.vbo, vertices);
+  buffer.count = static_cast<GLsizei>(vertices.size());
+}
+
+void SceneRenderer::DrawLit(const Buffer& b, const Eigen::Matrix4f& view_projection, const math::Vec3& camera,
+                            const math::Vec3& origin, const math::Quat& rotation, const Eigen::Vector3f& tint,
+                            const SceneFrame& frame, bool indexed) {
+  Eigen::Matrix4d model = Eigen::Matrix4d::Identity();
+  model.topLeftCorner<3, 3>() = rotation.toRotationMatrix();
+  model.topRightCorner<3, 1>() = origin - camera;
+  const Eigen::Matrix4f m = model.cast<float>();
+  glUniformMatrix4fv(glGetUniformLocation(lit_program_, "model"), 1, GL_FALSE, m.data());
+  glUniformMatrix4fv(glGetUniformLocation(lit_program_, "view_projection"), 1, GL_FALSE, view_projection.data());
+  glUniform3f(glGetUniformLocation(lit_program_, "tint"), tint.x(), tint.y(), tint.z());
+  glUniform1f(glGetUniformLocation(lit_program_, "visibility"), static_cast<float>(frame.visibility_m));
+  glBindVertexArray(b.vao);
+  if (indexed)
+    glDrawElements(GL_TRIANGLES, b.count, GL_UNSIGNED_INT, nullptr);
+  else
+    glDrawArrays(GL_TRIANGLES, 0, b.count);
+}
+
+void SceneRenderer::Draw(const SceneFrame& frame, int width, int height) {
+  const Camera& cam = frame.camera;
+  const Eigen::Matrix4f projection = ProjectionMatrix(cam, static_cast<double>(width) / height);
+  const Eigen::Matrix4f view_projection = projection * RotationMatrix(cam);
+  const Eigen::Vector3f sun = frame.sun_ned.normalized().cast<float>();
+  glViewport(0, 0, width, height);
+  glDisable(GL_BLEND);
+  glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+  // Sky first, without depth.
+  glDisable(GL_DEPTH_TEST);
+  glUseProgram(sky_program_);
+  const Eigen::Matrix4f clip_to_ned = view_projection.inverse();
+  glUniformMatrix4fv(glGetUniformLocation(sky_program_, "clip_to_ned"), 1, GL_FALSE, clip_to_ned.data());
+  glUniform3f(glGetUniformLocation(sky_program_, "sun"), sun.x(), sun.y(), sun.z());
+  glBindVertexArray(empty_vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  // No face culling: the meshes' winding is not guaranteed, and the ground seen from
+  // below (a crash) should still be seen.
+  glDisable(GL_CULL_FACE);
+  glUseProgram(lit_program_);
+  glUniform3f(glGetUniformLocation(lit_program_, "sun"), sun.x(), sun.y(), sun.z());
+  math::Vec3 ground_origin = terrain_.origin_ned_m;
+  if (flat_) {
+    const double half = 40.0 * flat_spacing_m_;
+    ground_origin = math::Vec3(std::round(cam.position_ned_m.x() / flat_spacing_m_) * flat_spacing_m_ - half,
+                               std::round(cam.position_ned_m.y() / flat_spacing_m_) * flat_spacing_m_ - half,
+                               -flat_height_m_);
+  }
+  DrawLit(terrain_, view_projection, cam.position_ned_m, ground_origin, math::Quat::Identity(), {1.0f, 1.0f, 1.0f},
+          frame, true);
+  if (runways_.count > 0) {
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(-2.0f, -2.0f);
+    DrawLit(runways_, view_projection, cam.position_ned_m, math::Vec3::Zero(), math::Quat::Identity(),
+            {1.0f, 1.0f, 1.0f}, frame, false);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+  }
+  for (const SceneObject& o : frame.objects) {
+    const auto it = meshes_.find(o.mesh);
+    if (it == meshes_.end()) continue;
+    DrawLit(it->second, view_projection, cam.position_ned_m, o.position_ned_m, o.q_ned_from_body, o.color, frame,
+            false);
+  }
+
+  if (!frame.lines.empty()) {
+    std::vector<float> data;
+    data.reserve(frame.lines.size() * 12);
+    for (const SceneLine& l : frame.lines)
+      for (const math::Vec3* p : {&l.from_ned_m, &l.to_ned_m}) {
+        const math::Vec3 r = *p - cam.position_ned_m;
+        data.insert(data.end(), {static_cast<float>(r.x()), static_cast<float>(r.y()), static_cast<float>(r.z()),
+                                 l.color.x(), l.color.y(), l.color.z()});
+      }
+    glUseProgram(line_program_);
+    glUniformMatrix4fv(glGetUniformLocation(line_program_, "view_projection"), 1, GL_FALSE, view_projection.data());
+    glBindVertexArray(lines_.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, lines_.vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STREAM_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<const void*>(3 * sizeof(float)));
+    glLineWidth(1.0f);
+    glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(frame.lines.size() * 2));
+  }
+  glBindVertexArray(0);
+  glUseProgram(0);
+}
+
+}  // namespace sortie::station

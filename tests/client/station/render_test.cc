@@ -1,0 +1,204 @@
+// The station's rendering of known states in a real offscreen OpenGL context (SDL's
+// offscreen driver on Mesa): the horizon lies where roll and pitch put it, within two
+// pixels; the chase view has the aircraft at the centre; the HUD's airspeed digits
+// change with the airspeed and nothing else in the picture does; dusk is darker than
+// noon. And the sun's position against the solstice and equinox geometry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <numbers>
+
+#include <imgui.h>
+
+#include "client/station/camera.h"
+#include "client/station/gl_window.h"
+#include "client/station/hud.h"
+#include "client/station/overlay.h"
+#include "client/station/scene_renderer.h"
+#include "client/station/sun_position.h"
+#include "shared/geometry/target_meshes.h"
+#include "shared/math/rotation.h"
+#include "shared/math/units.h"
+
+namespace sortie::station {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr int kWidth = 640, kHeight = 360;
+
+class RenderTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto w = GlWindow::Open({kWidth, kHeight, true, false, "render-test"});
+    ASSERT_TRUE(w) << w.error().message;
+    window_ = std::move(*w);
+    terrain_ = std::make_unique<environment::Terrain>(*environment::Terrain::Flat(0.0));
+    auto r = SceneRenderer::Create(*terrain_);
+    ASSERT_TRUE(r) << r.error().message;
+    renderer_ = std::move(*r);
+    renderer_->AddMesh("f16", *geometry::LoadTargetMesh("f16"));
+    auto o = Overlay::Create(*window_);
+    ASSERT_TRUE(o) << o.error().message;
+    overlay_ = std::move(*o);
+  }
+  static void TearDownTestSuite() {
+    overlay_.reset();
+    renderer_.reset();
+    window_.reset();
+  }
+
+  static std::vector<std::uint8_t> Render(const SceneFrame& frame, const HudInfo* hud = nullptr) {
+    renderer_->Draw(frame, kWidth, kHeight);
+    ImDrawList& draw = overlay_->Frame();
+    if (hud) DrawFighterHud(draw, overlay_->Font(), frame.camera, *hud, kWidth, kHeight);
+    overlay_->Render();
+    auto pixels = window_->ReadPixels();
+    window_->Swap();
+    return pixels;
+  }
+
+  // For a person to look at: SORTIE_TEST_PICTURES=DIR keeps the frames as PNGs.
+  static void KeepPicture(const std::string& name, const std::vector<std::uint8_t>& pixels) {
+    const char* dir = std::getenv("SORTIE_TEST_PICTURES");
+    if (!dir) return;
+    const auto written = WritePng(std::string(dir) + "/" + name + ".png", kWidth, kHeight, pixels);
+    EXPECT_TRUE(written) << written.error().message;
+  }
+
+  static const std::uint8_t* Pixel(const std::vector<std::uint8_t>& p, int x, int y) {
+    return p.data() + (static_cast<std::size_t>(y) * kWidth + x) * 4;
+  }
+  // Sky is clearly blue; the ground and the haze over it are not.
+  static bool IsSky(const std::uint8_t* px) { return px[2] - px[0] > 35; }
+
+  // A camera in the cockpit of an aircraft at 1000 m heading north with the sun behind.
+  static SceneFrame Cockpit(double roll, double pitch) {
+    ViewTarget t;
+    t.position_ned_m = math::Vec3(0.0, 0.0, -1000.0);
+    t.q_ned_from_body = math::QuatFromEuler({roll, pitch, 0.0});
+    SceneFrame f;
+    f.camera = MakeCamera(View::kCockpit, t, ViewOptions{}, 60.0 * kDeg);
+    f.sun_ned = math::Vec3(-0.6, 0.0, -0.8);
+    return f;
+  }
+
+  static inline std::unique_ptr<GlWindow> window_;
+  static inline std::unique_ptr<environment::Terrain> terrain_;
+  static inline std::unique_ptr<SceneRenderer> renderer_;
+  static inline std::unique_ptr<Overlay> overlay_;
+};
+
+TEST_F(RenderTest, TheHorizonLiesWhereRollAndPitchPutIt) {
+  const double focal = 0.5 * kHeight / std::tan(30.0 * kDeg);
+  for (const auto& [roll_deg, pitch_deg] : {std::pair{0.0, 0.0}, {30.0, 5.0}, {-20.0, -8.0}, {10.0, 12.0}}) {
+    const double roll = roll_deg * kDeg, pitch = pitch_deg * kDeg;
+    const auto pixels = Render(Cockpit(roll, pitch));
+    KeepPicture("horizon-" + std::to_string(static_cast<int>(roll_deg)), pixels);
+    // Per column, the first ground row below sky; a least-squares line through them.
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (int x = 0; x < kWidth; x += 4) {
+      for (int y = 1; y < kHeight; ++y)
+        if (IsSky(Pixel(pixels, x, y - 1)) && !IsSky(Pixel(pixels, x, y))) {
+          const double cx = x + 0.5 - 0.5 * kWidth, cy = y - 0.5 * kHeight;
+          sx += cx, sy += cy, sxx += cx * cx, sxy += cx * cy;
+          ++n;
+          break;
+        }
+    }
+    ASSERT_GT(n, kWidth / 8) << "roll " << roll_deg << " pitch " << pitch_deg;
+    const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    const double at_centre = (sy - slope * sx) / n;
+    // y = f tan(pitch) / cos(roll) - x tan(roll) (x right, y down, from the centre).
+    const double expected_centre = focal * std::tan(pitch) / std::cos(roll);
+    // Two pixels: the boundary is found to a pixel, and the camera's eye is 0.9 m above
+    // the c.g., which moves the horizon by a negligible 0.05 pixel at 1000 m.
+    EXPECT_NEAR(std::atan(slope), -roll, std::atan(2.0 / (0.5 * kWidth))) << "roll " << roll_deg;
+    EXPECT_NEAR(at_centre, expected_centre, 2.0) << "roll " << roll_deg << " pitch " << pitch_deg;
+  }
+}
+
+TEST_F(RenderTest, TheChaseViewHasTheAircraftAtTheCentre) {
+  ViewTarget t;
+  t.position_ned_m = math::Vec3(0.0, 0.0, -1000.0);
+  t.q_ned_from_body = math::QuatFromEuler({0.0, 0.0, 30.0 * kDeg});
+  SceneFrame empty;
+  empty.camera = MakeCamera(View::kChase, t, ViewOptions{}, 60.0 * kDeg);
+  SceneFrame with = empty;
+  with.objects.push_back({"f16", t.position_ned_m, t.q_ned_from_body, {0.55f, 0.57f, 0.6f}});
+  const auto a = Render(empty), b = Render(with);
+  KeepPicture("chase", b);
+  int changed_centre = 0, changed_border = 0;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      const std::uint8_t *p = Pixel(a, x, y), *q = Pixel(b, x, y);
+      const bool differs = std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) > 30;
+      if (!differs) continue;
+      if (std::abs(x - kWidth / 2) < kWidth / 6 && std::abs(y - kHeight / 2) < kHeight / 6)
+        ++changed_centre;
+      else
+        ++changed_border;
+    }
+  EXPECT_GT(changed_centre, 500) << "the aircraft is drawn at the centre";
+  EXPECT_LT(changed_border, changed_centre / 10) << "and not elsewhere";
+}
+
+TEST_F(RenderTest, TheHudsAirspeedDigitsFollowTheAirspeed) {
+  const SceneFrame frame = Cockpit(0.0, 2.0 * kDeg);
+  HudInfo slow;
+  slow.flight.position_ned_m = math::Vec3(0.0, 0.0, -1000.0);
+  slow.flight.q_ned_from_body = math::QuatFromEuler({0.0, 2.0 * kDeg, 0.0});
+  slow.flight.velocity_ned_mps = math::Vec3(150.0, 0.0, 0.0);
+  slow.flight.calibrated_airspeed_mps = 150.0 * units::kMetresPerSecondPerKnot;
+  HudInfo fast = slow;
+  fast.flight.calibrated_airspeed_mps = 420.0 * units::kMetresPerSecondPerKnot;
+  const auto a = Render(frame, &slow), b = Render(frame, &fast);
+  KeepPicture("hud", b);
+  // The airspeed box is left of centre at 22 % of the width.
+  int inside = 0, outside = 0;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      if (std::memcmp(Pixel(a, x, y), Pixel(b, x, y), 3) == 0) continue;
+      const bool in_box = x > 0.20 * kWidth && x < 0.45 * kWidth && std::abs(y - kHeight / 2) < kHeight / 10;
+      (in_box ? inside : outside) += 1;
+    }
+  EXPECT_GT(inside, 20) << "the digits changed";
+  EXPECT_EQ(outside, 0) << "nothing else did";
+}
+
+TEST_F(RenderTest, DuskIsDarkerThanNoon) {
+  SceneFrame noon = Cockpit(0.0, 5.0 * kDeg), dusk = noon;
+  noon.sun_ned = math::Vec3(0.5, 0.0, -0.85).normalized();
+  dusk.sun_ned = math::Vec3(0.99, 0.0, 0.05).normalized();  // just below the horizon ahead
+  const auto a = Render(noon), b = Render(dusk);
+  KeepPicture("dusk", b);
+  double sum_a = 0, sum_b = 0;
+  for (std::size_t i = 0; i < a.size(); i += 4) sum_a += a[i] + a[i + 1] + a[i + 2], sum_b += b[i] + b[i + 1] + b[i + 2];
+  EXPECT_LT(sum_b, 0.7 * sum_a);
+}
+
+TEST(SunPosition, FollowsTheSolsticesAndEquinoxes) {
+  // 2026-06-21 and 2026-12-21 near 12:00 local solar time at 0 deg longitude.
+  const double june = 1782043200.0, december = 1797854400.0, march = 1774094400.0;  // 12:00 UTC
+  // Declination at the solstices: +-23.44 degrees (to a tenth: the solstice moment is
+  // within a day of noon).
+  EXPECT_NEAR(SunAt(0.0, 0.0, june).declination_rad / kDeg, 23.44, 0.1);
+  EXPECT_NEAR(SunAt(0.0, 0.0, december).declination_rad / kDeg, -23.44, 0.1);
+  // Noon elevation at 40 N: 90 - 40 + declination (the equation of time moves noon by
+  // minutes: a fraction of a degree).
+  EXPECT_NEAR(SunAt(40.0, 0.0, june).elevation_rad / kDeg, 73.44, 0.5);
+  EXPECT_NEAR(SunAt(40.0, 0.0, december).elevation_rad / kDeg, 26.56, 0.5);
+  // At noon the sun is due south from the northern mid-latitudes.
+  EXPECT_NEAR(SunAt(40.0, 0.0, june).azimuth_rad / kDeg, 180.0, 3.0);
+  // Near the March equinox, six hours before noon it rises in the east.
+  const SunPosition morning = SunAt(0.0, 0.0, march - 6 * 3600.0);
+  EXPECT_NEAR(morning.elevation_rad / kDeg, 0.0, 2.0);
+  EXPECT_NEAR(morning.azimuth_rad / kDeg, 90.0, 2.0);
+  // And a longitude is an hour per 15 degrees: noon at 90 W is six hours later.
+  EXPECT_NEAR(SunAt(40.0, -90.0, june + 6 * 3600.0).elevation_rad / kDeg, 73.44, 0.5);
+}
+
+}  // namespace
+}  // namespace sortie::station

@@ -39,3 +39,15 @@ sortie_add_test(prediction_test
 sortie_add_test(station_render_test
   SOURCES client/station/render_test.cc support/no_dlclose.cc
   LIBS sortie_station_view)
+
+# sortie-station headless against the real server with bots: join, frames, screenshot,
+# a stopped server shown as lost while frames go on, an unreachable server.
+sortie_add_test(station_test
+  SOURCES client/station/station_test.cc
+  LIBS sortie_link
+  LABELS integration)
+target_compile_definitions(station_test PRIVATE
+  SORTIE_SERVER_PATH="$<TARGET_FILE:sortie-server>"
+  SORTIE_BOT_PATH="$<TARGET_FILE:sortie-bot>"
+  SORTIE_STATION_PATH="$<TARGET_FILE:sortie-station>")
+add_dependencies(station_test sortie-server sortie-bot sortie-station)

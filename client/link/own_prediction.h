@@ -86,6 +86,8 @@ class OwnPrediction {
   std::optional<double> ArrivalTickOf(double sent_s) const;
 
   const PredictionStats& Stats() const { return stats_; }
+  // The air at the aircraft in the server's last state (zero before one).
+  math::Vec3 WindNed() const { return base_ ? base_->wind_ned_mps : math::Vec3::Zero(); }
 
  private:
   struct SentInput {

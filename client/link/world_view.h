@@ -91,7 +91,9 @@ class WorldView {
   // Events decoded since the previous Poll, in order.
   const std::vector<wire::Event>& NewEvents() const { return new_events_; }
   const ServerClock& Clock() const { return clock_; }
-  const PredictionStats& Prediction() const { return prediction_->Stats(); }
+  const PredictionStats& Prediction() const { return prediction_ ? prediction_->Stats() : no_prediction_; }
+  // The air at the own aircraft as the server last reported it (zero without one).
+  math::Vec3 OwnWindNed() const { return prediction_ ? prediction_->WindNed() : math::Vec3::Zero(); }
   const WorldViewStats& Stats() const { return stats_; }
 
   // A server silent for this long counts as lost (its snapshots come at 10 Hz or more).
@@ -142,6 +144,7 @@ class WorldView {
   std::optional<PredictedPose> own_;
   std::vector<wire::Event> new_events_;
   WorldViewStats stats_;
+  PredictionStats no_prediction_;
 };
 
 }  // namespace sortie::link

@@ -10,3 +10,16 @@ add_library(sortie_station_view STATIC
   overlay.cc)
 target_link_libraries(sortie_station_view PUBLIC sortie_core PkgConfig::SDL2 PkgConfig::epoxy PkgConfig::imgui
                       PkgConfig::stb)
+
+# The station's input devices (SDL joystick and controller, keyboard) and its axis shaping.
+add_library(sortie_station_input STATIC axis_shaping.cc station_input.cc)
+target_link_libraries(sortie_station_input PUBLIC sortie_core PkgConfig::SDL2 PRIVATE tomlplusplus::tomlplusplus)
+
+# sortie-station: the program (link thread, input timer, render loop).
+add_executable(sortie-station main.cc station.cc station_link.cc frame_builder.cc tracers.cc)
+target_link_libraries(sortie-station PRIVATE sortie_station_view sortie_station_input sortie_client_view CLI11::CLI11)
+# Under the sanitizers, keep Mesa's driver loaded to the end (tests/support/no_dlclose.cc
+# says why), so that a station run by the tests exits with a clean leak report.
+if(SORTIE_SANITIZERS)
+  target_sources(sortie-station PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/no_dlclose.cc)
+endif()

@@ -1,0 +1,112 @@
+#include "client/station/frame_builder.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "shared/atmosphere/us_standard_1976.h"
+#include "shared/vehicle/registry.h"
+
+namespace sortie::station {
+namespace {
+
+constexpr double kGravity = 9.80665;
+constexpr double kSeaLevelDensity = 1.225;
+
+std::string MeshOf(const v1::EntityInfo& info) {
+  if (info.kind() == v1::ENTITY_KIND_AIRCRAFT)
+    if (const auto type = vehicle::FindVehicleByWireType(info.aircraft_type()))
+      return std::string(vehicle::InfoOf(*type).display_mesh);
+  return info.mesh();
+}
+
+}  // namespace
+
+FrameBuilder::FrameBuilder(const vehicle::VehicleModels& models) {
+  // The rounds every armed type fires are the range's one round (the server checks it).
+  vehicle::ForEachVehicle([&]<class V>() {
+    if (ballistics_) return;
+    if (const weapons::GunType* gun = V::Gun(models.Get<V>())) {
+      ballistics_.emplace(*gun, kGravity, true);
+      tracers_.emplace(*ballistics_, gun->max_time_of_flight_s);
+    }
+  });
+}
+
+BuiltFrame FrameBuilder::Build(const link::WorldView& view, const FrameChoice& choice) {
+  BuiltFrame out;
+  out.scene.sun_ned = choice.sun_ned;
+  const std::uint32_t own = view.OwnEntityId();
+  out.subject = own != 0 ? own : choice.follow.value_or(0);
+
+  for (const auto& [id, entity] : view.Entities()) {
+    const auto now = view.EntityNow(id);
+    if (!now) continue;
+    const std::string mesh = MeshOf(entity.info);
+    if (mesh.empty()) continue;
+    SceneObject o;
+    o.mesh = mesh;
+    o.position_ned_m = now->sample.position_ned_m;
+    o.q_ned_from_body = now->sample.q_ned_from_body;
+    const bool target = entity.info.kind() == v1::ENTITY_KIND_TARGET;
+    o.color = target ? Eigen::Vector3f(0.42f, 0.45f, 0.30f) : Eigen::Vector3f(0.55f, 0.57f, 0.62f);
+    if (now->state == link::TrackState::kHeld) o.color *= 0.5f;  // stale: shown dimmed
+    // The pilot does not see the inside of the own airframe from the cockpit.
+    if (id == out.subject && choice.view == View::kCockpit) continue;
+    out.scene.objects.push_back(std::move(o));
+  }
+
+  if (tracers_) {
+    tracers_->OnEvents(view.NewEvents(), view.RenderTick());
+    tracers_->Advance(view.RenderTick());
+    tracers_->AppendLines(out.scene.lines);
+  }
+
+  const auto subject = out.subject != 0 ? view.EntityNow(out.subject) : std::nullopt;
+  if (!subject) {
+    out.scene.camera = MakeCamera(View::kTower, ViewTarget{math::Vec3(500.0, 0.0, -100.0)}, choice.options,
+                                  choice.vertical_fov_rad);
+    return out;
+  }
+  out.has_subject = true;
+  const wire::EntitySample& s = subject->sample;
+  const ViewTarget target{s.position_ned_m, s.q_ned_from_body, s.velocity_ned_mps};
+  out.scene.camera = MakeCamera(choice.view, target, choice.options, choice.vertical_fov_rad);
+
+  // Instruments.
+  FlightValues& f = out.hud.flight;
+  f.position_ned_m = s.position_ned_m;
+  f.velocity_ned_mps = s.velocity_ned_mps;
+  f.q_ned_from_body = s.q_ned_from_body;
+  f.omega_body_radps = s.omega_body_radps;
+  const math::Vec3 air_body = s.q_ned_from_body.conjugate() * (s.velocity_ned_mps - view.OwnWindNed());
+  f.airspeed_mps = air_body.norm();
+  f.alpha_rad = std::atan2(air_body.z(), air_body.x());
+  const atmosphere::AirData air = atmosphere::UsStandard1976(-s.position_ned_m.z(), f.airspeed_mps);
+  f.mach = air.mach;
+  // Equivalent airspeed stands for calibrated: the difference is compressibility, under
+  // 1 % below Mach 0.4 and 4 % at Mach 0.8, where the pilot reads Mach.
+  f.calibrated_airspeed_mps = f.airspeed_mps * std::sqrt(air.density_kg_m3 / kSeaLevelDensity);
+  f.load_factor_g = -s.specific_force_body_mps2.z() / kGravity;
+  f.height_above_ground_m = -s.position_ned_m.z() - view.Terrain().HeightAt(s.position_ned_m.x(), s.position_ned_m.y());
+
+  const auto entity = view.Entities().find(out.subject);
+  bool armed = true;
+  if (entity != view.Entities().end())
+    if (const auto type = vehicle::FindVehicleByWireType(entity->second.info.aircraft_type())) {
+      armed = vehicle::InfoOf(*type).armed;
+      out.light_aircraft = !armed;
+    }
+  out.hud.armed = armed;
+  out.hud.rounds_left = s.rounds_left;
+  char score[64];
+  std::snprintf(score, sizeof score, "HITS %u  KILLS %u", s.hits, s.targets_destroyed);
+  out.hud.score_line = score;
+  Warnings& w = out.hud.warnings;
+  w.stall = (s.flags & wire::kFlagStalled) != 0;
+  w.over_g = f.load_factor_g > 9.0;
+  w.ground_proximity = f.height_above_ground_m < 150.0 && -s.velocity_ned_mps.z() < -10.0;
+  w.out_of_ammunition = armed && s.rounds_left == 0 && s.rounds_fired > 0;
+  return out;
+}
+
+}  // namespace sortie::station

@@ -1,0 +1,234 @@
+#include "client/station/station.h"
+
+#include <SDL2/SDL.h>
+#include <imgui.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <thread>
+
+#include "client/link/histogram.h"
+#include "client/station/frame_builder.h"
+#include "client/station/gl_window.h"
+#include "client/station/hud.h"
+#include "client/station/overlay.h"
+#include "client/station/scene_renderer.h"
+#include "client/station/station_input.h"
+#include "client/station/station_link.h"
+#include "client/station/sun_position.h"
+#include "shared/geometry/target_meshes.h"
+#include "shared/vehicle/registry.h"
+
+namespace sortie::station {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double NowS() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
+
+double UnixNowS() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+View NextView(View v) {
+  switch (v) {
+    case View::kCockpit:
+      return View::kChase;
+    case View::kChase:
+      return View::kTower;
+    case View::kTower:
+      return View::kCockpit;
+  }
+  return View::kCockpit;
+}
+
+// The renderer for the session's terrain, with every mesh the range knows.
+std::unique_ptr<SceneRenderer> MakeRenderer(const environment::Terrain& terrain) {
+  auto renderer = SceneRenderer::Create(terrain);
+  if (!renderer) {
+    spdlog::error("station: {}", renderer.error().message);
+    return nullptr;
+  }
+  for (const std::string_view name : geometry::TargetMeshNames())
+    if (auto mesh = geometry::LoadTargetMesh(name)) (*renderer)->AddMesh(std::string(name), *mesh);
+  return std::move(*renderer);
+}
+
+}  // namespace
+
+int RunStation(const StationOptions& o) {
+  const auto models = vehicle::VehicleModels::Load();
+  if (!models) {
+    spdlog::error("station: {}", models.error().message);
+    return 1;
+  }
+  const auto type = vehicle::FindVehicleByName(o.aircraft);
+  if (!type) {
+    spdlog::error("station: --aircraft {}: not a type this build flies ({})", o.aircraft, vehicle::VehicleNames());
+    return 2;
+  }
+  auto window = GlWindow::Open({o.width, o.height, o.headless, true, "Sortie station"});
+  if (!window) {
+    spdlog::error("station: {}", window.error().message);
+    return 1;
+  }
+  spdlog::info("station: rendering with {}", (*window)->Renderer());
+  auto overlay = Overlay::Create(**window);
+  if (!overlay) {
+    spdlog::error("station: {}", overlay.error().message);
+    return 1;
+  }
+  std::optional<InputMapping> mapping;
+  if (!o.input_mapping.empty()) {
+    auto loaded = LoadInputMapping(o.input_mapping, JoystickMapping());
+    if (!loaded) {
+      spdlog::error("station: --input-mapping: {}", loaded.error().message);
+      return 2;
+    }
+    mapping = *loaded;
+  }
+  StationInput input(mapping);
+
+  link::WorldView view(*models);
+  StationLinkOptions link_options;
+  link_options.server = o.server;
+  link_options.session_id = o.session_id;
+  link_options.join_code = o.join_code;
+  link_options.callsign = o.callsign;
+  link_options.aircraft_type = vehicle::InfoOf(*type).wire_type;
+  link_options.observer = o.observer;
+  link_options.input_rate_hz = o.input_rate_hz;
+  StationLink station_link(link_options, view);
+
+  FrameBuilder builder(*models);
+  std::unique_ptr<SceneRenderer> renderer = MakeRenderer(view.Terrain());
+  if (!renderer) return 1;
+  std::string terrain_key = view.Terrain().Name() + std::to_string(view.Terrain().Checksum());
+  FrameChoice choice;
+  choice.view = o.view;
+  choice.vertical_fov_rad = o.vertical_fov_deg * std::numbers::pi / 180.0;
+  if (!o.record_directory.empty()) std::filesystem::create_directories(o.record_directory);
+
+  link::Histogram frame_us, work_us;
+  std::uint64_t frame = 0, lost_at_frame = 0;
+  link::LinkState last_state = view.State();
+  bool quit = false;
+  double last_s = NowS();
+  const double frame_period_s = 1.0 / o.frame_rate_hz;
+  auto next_frame = Clock::now();
+  while (!quit) {
+    const auto frame_start = Clock::now();
+    SDL_Event event;
+    while (SDL_PollEvent(&event)) {
+      overlay.value()->HandleEvent(&event);
+      input.HandleEvent(event);
+      if (event.type == SDL_QUIT) quit = true;
+      if (event.type == SDL_KEYDOWN && event.key.keysym.sym == SDLK_ESCAPE) quit = true;
+    }
+    const double now_s = NowS();
+    const PilotCommand command = input.Sample(std::min(0.1, now_s - last_s));
+    last_s = now_s;
+    station_link.SetControls(command.controls, command.trigger);
+    if (command.next_view) choice.view = NextView(choice.view);
+
+    view.Poll(now_s);
+    // Link state changes, with how many frames went by meanwhile (frames never wait).
+    if (view.State() != last_state) {
+      if (view.State() == link::LinkState::kLost) {
+        spdlog::warn("station: link lost at frame {}: {}", frame, view.LostReason());
+        lost_at_frame = frame;
+      } else if (view.State() == link::LinkState::kLive && last_state == link::LinkState::kLost) {
+        spdlog::info("station: link live again at frame {}, {} frames drawn while it was lost", frame,
+                     frame - lost_at_frame);
+      }
+      last_state = view.State();
+    }
+    // The session's terrain arrives with the join: the renderer follows it.
+    const std::string key = view.Terrain().Name() + std::to_string(view.Terrain().Checksum());
+    if (key != terrain_key) {
+      renderer = MakeRenderer(view.Terrain());
+      if (!renderer) return 1;
+      terrain_key = key;
+    }
+    if (o.observer && !o.follow.empty()) {
+      for (const auto& [id, e] : view.Entities())
+        if (e.info.callsign() == o.follow) choice.follow = id;
+    } else if (o.observer && !choice.follow) {
+      for (const auto& [id, e] : view.Entities())
+        if (e.info.kind() == v1::ENTITY_KIND_AIRCRAFT) {
+          choice.follow = id;
+          break;
+        }
+    }
+    const v1::Geodetic& origin = view.Session().range_origin();
+    choice.sun_ned = SunAt(origin.latitude_deg(), origin.longitude_deg(), o.unix_time.value_or(UnixNowS())).DirectionNed();
+
+    BuiltFrame built = builder.Build(view, choice);
+    if (view.State() == link::LinkState::kLost)
+      built.hud.warnings.banner = "CONNECTION LOST: " + view.LostReason();
+    else if (view.State() == link::LinkState::kConnecting)
+      built.hud.warnings.banner = station_link.Status();
+    renderer->Draw(built.scene, (*window)->Width(), (*window)->Height());
+    ImDrawList& draw = overlay.value()->Frame();
+    ImFont* font = overlay.value()->Font();
+    if (built.has_subject) {
+      if (!built.light_aircraft && choice.view == View::kCockpit)
+        DrawFighterHud(draw, font, built.scene.camera, built.hud, (*window)->Width(), (*window)->Height());
+      if (built.light_aircraft)
+        DrawSixPack(draw, font, built.hud.flight, (*window)->Height() / 4.5f, (*window)->Width(), (*window)->Height());
+    }
+    DrawWarnings(draw, font, built.hud.warnings, (*window)->Width(), (*window)->Height());
+    if (!input.HasDevice() && frame < 300)
+      draw.AddText(font, 18.0f, ImVec2(10, 10), IM_COL32(255, 255, 255, 220), "No joystick found: keyboard flying");
+    overlay.value()->Render();
+
+    ++frame;
+    const bool last = o.frames != 0 && frame >= o.frames;
+    if (!o.record_directory.empty() || (last && !o.screenshot.empty())) {
+      const auto pixels = (*window)->ReadPixels();
+      if (!o.record_directory.empty()) {
+        char name[32];
+        std::snprintf(name, sizeof name, "/frame-%06llu.png", static_cast<unsigned long long>(frame));
+        if (auto w = WritePng(o.record_directory + name, (*window)->Width(), (*window)->Height(), pixels); !w)
+          spdlog::error("station: {}", w.error().message);
+      }
+      if (last && !o.screenshot.empty()) {
+        if (auto w = WritePng(o.screenshot, (*window)->Width(), (*window)->Height(), pixels); !w) {
+          spdlog::error("station: {}", w.error().message);
+          return 1;
+        }
+        spdlog::info("station: screenshot {}", o.screenshot);
+      }
+    }
+    work_us.Add(std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - frame_start).count());
+    (*window)->Swap();
+    if (last) quit = true;
+    if (o.headless) {
+      // Headless frames keep a steady pace on the clock (never on the network).
+      next_frame += std::chrono::microseconds(static_cast<long>(frame_period_s * 1e6));
+      if (next_frame > Clock::now()) std::this_thread::sleep_until(next_frame);
+      else next_frame = Clock::now();
+    }
+    frame_us.Add(std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - frame_start).count());
+  }
+
+  const link::PredictionStats& p = view.Prediction();
+  spdlog::info(
+      "station: {} frames; frame work p50 {:.1f} ms p99 {:.1f} ms; snapshots {}, own states {}, inputs sent {}; "
+      "prediction corrections p50 {:.0f} mm / {:.0f} mdeg, p99 {:.0f} mm / {:.0f} mdeg",
+      frame, work_us.Percentile(0.5) / 1000.0, work_us.Percentile(0.99) / 1000.0, view.Stats().snapshots,
+      view.Stats().own_states, station_link.InputsSent(), p.correction_mm.Percentile(0.5),
+      p.correction_mdeg.Percentile(0.5), p.correction_mm.Percentile(0.99), p.correction_mdeg.Percentile(0.99));
+  if (o.headless && !station_link.EverJoined()) {
+    spdlog::error("station: never joined a session ({})", station_link.Status());
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace sortie::station

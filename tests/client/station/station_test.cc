@@ -1,0 +1,134 @@
+// sortie-station end to end, headless, against the real sortie-server with bots flying:
+// it joins, renders its frames, writes its screenshot and exits cleanly; a server that
+// stops (SIGSTOP) shows as a lost link while frames keep coming, and when it continues
+// (SIGCONT) the link is live again; an unreachable server is stated and the exit code
+// says the station never joined. Every wait is bounded.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "client/link/link.h"
+#include "tests/support/server_process.h"
+
+namespace sortie::station {
+namespace {
+
+using namespace std::chrono_literals;
+using sortie::testing::ChildProcess;
+using sortie::testing::ServerProcess;
+
+class StationTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = sortie::testing::UniqueTestDirectory(::testing::TempDir(), "station-test");
+    auto server = ServerProcess::Start({SORTIE_SERVER_PATH, dir_, "", {}});
+    ASSERT_TRUE(server) << server.error();
+    server_.emplace(std::move(*server));
+    // A running session with targets, joined by the bots and the station.
+    link::Link instructor(io_);
+    ASSERT_TRUE(instructor.Connect(server_->Host(), server_->Port()));
+    ASSERT_TRUE(instructor.Hello({v1::ROLE_INSTRUCTOR, server_->Token(), "station-test", ""}));
+    v1::CreateSession create;
+    create.set_name("station");
+    create.set_join_code("4321");
+    create.set_spawn_altitude_m(600.0);
+    auto info = instructor.CreateSession(create);
+    ASSERT_TRUE(info) << info.error().message;
+    session_ = info->session_id();
+    v1::InstructorCommand start;
+    start.set_session_id(session_);
+    start.mutable_start();
+    ASSERT_TRUE(instructor.Command(start));
+  }
+  void TearDown() override {
+    if (!server_ || !server_->Running()) return;
+    ::kill(server_->Pid(), SIGCONT);
+    auto code = server_->Stop();
+    ASSERT_TRUE(code) << code.error();
+  }
+
+  std::vector<std::string> Station(int frames, const std::string& screenshot) const {
+    return {SORTIE_STATION_PATH, "--server", server_->Address(), "--session", std::to_string(session_),
+            "--join-code", "4321", "--callsign", "TRAINEE", "--headless", "--width", "640", "--height", "360",
+            "--frames", std::to_string(frames), "--frame-rate", "60", "--screenshot", screenshot};
+  }
+
+  std::filesystem::path dir_;
+  boost::asio::io_context io_;
+  std::optional<ServerProcess> server_;
+  std::uint32_t session_ = 0;
+};
+
+TEST_F(StationTest, JoinsAServerWithBotsRendersAndExitsCleanly) {
+  auto bots = ChildProcess::Start({SORTIE_BOT_PATH, "--server", server_->Address(), "--session", std::to_string(session_),
+                                   "--join-code", "4321", "--token", server_->Token(), "--count", "2", "--seconds", "20",
+                                   "--pattern", "level"},
+                                  dir_);
+  ASSERT_TRUE(bots) << bots.error();
+  const std::string shot = (dir_ / "cockpit.png").string();
+  const auto run = sortie::testing::RunProcess(Station(90, shot), dir_, 120s);
+  const std::string log = run.out + run.err;
+  ASSERT_FALSE(run.timed_out) << log;
+  EXPECT_EQ(run.exit_code, 0) << log;
+  EXPECT_NE(log.find("joined session"), std::string::npos) << log;
+  EXPECT_NE(log.find("90 frames"), std::string::npos) << log;
+  ASSERT_TRUE(std::filesystem::exists(shot));
+  EXPECT_GT(std::filesystem::file_size(shot), 10000u) << "a picture, not an empty frame";
+}
+
+TEST_F(StationTest, AStoppedServerShowsAsLostWhileFramesGoOnAndComesBack) {
+  const std::string shot = (dir_ / "lost.png").string();
+  // About 8 s of frames: the server stops for 2.5 s in the middle.
+  auto station = ChildProcess::Start(Station(480, shot), dir_);
+  ASSERT_TRUE(station) << station.error();
+  // Wait until the station has joined (its aircraft shows in the server's session).
+  link::Link watcher(io_);
+  ASSERT_TRUE(watcher.Connect(server_->Host(), server_->Port()));
+  ASSERT_TRUE(watcher.Hello({v1::ROLE_INSTRUCTOR, server_->Token(), "watcher", ""}));
+  bool joined = false;
+  for (int i = 0; i < 200 && !joined; ++i) {
+    auto list = watcher.ListSessions();
+    ASSERT_TRUE(list);
+    for (const auto& s : list->sessions()) joined = joined || (s.session_id() == session_ && s.aircraft() > 0);
+    if (!joined) std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_TRUE(joined);
+  std::this_thread::sleep_for(1s);
+  ASSERT_EQ(::kill(server_->Pid(), SIGSTOP), 0);
+  std::this_thread::sleep_for(2500ms);
+  ASSERT_EQ(::kill(server_->Pid(), SIGCONT), 0);
+  const auto run = station->Wait(120s);
+  const std::string log = run.out + run.err;
+  ASSERT_FALSE(run.timed_out) << log;
+  EXPECT_EQ(run.exit_code, 0) << log;
+  EXPECT_NE(log.find("link lost at frame"), std::string::npos) << log;
+  EXPECT_NE(log.find("no snapshot for"), std::string::npos) << log;
+  const auto again = log.find("link live again at frame");
+  ASSERT_NE(again, std::string::npos) << log;
+  // Frames kept coming while the server was stopped: 2.5 s, less the second of
+  // silence before the link counts as lost, is about 90 frames at 60 Hz; a loop that
+  // waited on the network would have drawn none.
+  const auto drawn = std::stoul(log.substr(log.find(", ", again) + 2));
+  EXPECT_GT(drawn, 40u) << log;
+}
+
+TEST_F(StationTest, AnUnreachableServerIsStatedAndTheExitCodeSaysSo) {
+  // A port nothing listens on: the server's own port after it has gone.
+  const std::string address = server_->Address();
+  ASSERT_TRUE(server_->Stop());
+  auto args = Station(30, (dir_ / "none.png").string());
+  args[2] = address;
+  const auto run = sortie::testing::RunProcess(args, dir_, 60s);
+  const std::string log = run.out + run.err;
+  ASSERT_FALSE(run.timed_out);
+  EXPECT_EQ(run.exit_code, 3) << log;
+  EXPECT_NE(log.find("cannot reach " + address), std::string::npos) << log;
+  EXPECT_NE(log.find("never joined"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace sortie::station

@@ -37,7 +37,7 @@ sortie_add_test(prediction_test
 # The station's rendering in a real offscreen OpenGL context (SDL's offscreen driver on
 # Mesa's llvmpipe; no display), and the sun's position.
 sortie_add_test(station_render_test
-  SOURCES client/station/render_test.cc support/no_dlclose.cc
+  SOURCES client/station/render_test.cc client/station/sound_test.cc support/no_dlclose.cc
   LIBS sortie_station_view)
 
 # sortie-station headless against the real server with bots: join, frames, screenshot,
@@ -51,3 +51,8 @@ target_compile_definitions(station_test PRIVATE
   SORTIE_BOT_PATH="$<TARGET_FILE:sortie-bot>"
   SORTIE_STATION_PATH="$<TARGET_FILE:sortie-station>")
 add_dependencies(station_test sortie-server sortie-bot sortie-station)
+
+# The station's input: axis shaping, mapping files, SDL's virtual joystick.
+sortie_add_test(station_input_test
+  SOURCES client/station/input_test.cc
+  LIBS sortie_station_input sortie_wire)

@@ -1,22 +1,25 @@
 # sortie_station_view: the station's rendering (window and GL context, camera, sky and
-# terrain and meshes, HUD and instruments, the sun's position), a library so that the
-# render tests draw known states into the same offscreen context as the program.
+# terrain and meshes, tracers, HUD and instruments, the sun's position) and its sound, a
+# library so that the render tests draw known states into the same offscreen context as
+# the program.
 add_library(sortie_station_view STATIC
   gl_window.cc
   camera.cc
   sun_position.cc
   scene_renderer.cc
   hud.cc
-  overlay.cc)
+  overlay.cc
+  sound.cc
+  tracers.cc)
 target_link_libraries(sortie_station_view PUBLIC sortie_core PkgConfig::SDL2 PkgConfig::epoxy PkgConfig::imgui
                       PkgConfig::stb)
 
 # The station's input devices (SDL joystick and controller, keyboard) and its axis shaping.
 add_library(sortie_station_input STATIC axis_shaping.cc station_input.cc)
-target_link_libraries(sortie_station_input PUBLIC sortie_core PkgConfig::SDL2 PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(sortie_station_input PUBLIC sortie_core PkgConfig::SDL2 PRIVATE spdlog::spdlog tomlplusplus::tomlplusplus)
 
 # sortie-station: the program (link thread, input timer, render loop).
-add_executable(sortie-station main.cc station.cc station_link.cc frame_builder.cc tracers.cc)
+add_executable(sortie-station main.cc station.cc station_link.cc frame_builder.cc)
 target_link_libraries(sortie-station PRIVATE sortie_station_view sortie_station_input sortie_client_view CLI11::CLI11)
 # Under the sanitizers, keep Mesa's driver loaded to the end (tests/support/no_dlclose.cc
 # says why), so that a station run by the tests exits with a clean leak report.

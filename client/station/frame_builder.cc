@@ -1,5 +1,6 @@
 #include "client/station/frame_builder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -91,11 +92,24 @@ BuiltFrame FrameBuilder::Build(const link::WorldView& view, const FrameChoice& c
 
   const auto entity = view.Entities().find(out.subject);
   bool armed = true;
-  if (entity != view.Entities().end())
+  double stall_warning_alpha = 0.0;
+  out.sound.engine = SoundState::Engine::kJet;
+  out.sound.power = s.throttle;
+  if (entity != view.Entities().end()) {
     if (const auto type = vehicle::FindVehicleByWireType(entity->second.info.aircraft_type())) {
       armed = vehicle::InfoOf(*type).armed;
       out.light_aircraft = !armed;
+      stall_warning_alpha = vehicle::InfoOf(*type).stall_warning_alpha_rad;
     }
+    // A propeller among the effectors: a piston engine, heard by its rpm.
+    const auto& names = entity->second.info.effectors();
+    for (int i = 0; i < names.size() && i < static_cast<int>(s.effector_count); ++i)
+      if (names[i] == "propeller_speed_radps") {
+        constexpr double kRatedRadps = 2700.0 * 2.0 * 3.14159265358979 / 60.0;
+        out.sound.engine = SoundState::Engine::kPiston;
+        out.sound.power = std::clamp((s.effectors[static_cast<std::size_t>(i)] / kRatedRadps - 0.2) / 0.8, 0.0, 1.0);
+      }
+  }
   out.hud.armed = armed;
   out.hud.rounds_left = s.rounds_left;
   char score[64];
@@ -106,6 +120,9 @@ BuiltFrame FrameBuilder::Build(const link::WorldView& view, const FrameChoice& c
   w.over_g = f.load_factor_g > 9.0;
   w.ground_proximity = f.height_above_ground_m < 150.0 && -s.velocity_ned_mps.z() < -10.0;
   w.out_of_ammunition = armed && s.rounds_left == 0 && s.rounds_fired > 0;
+  w.stall_horn = stall_warning_alpha > 0.0 && f.alpha_rad > stall_warning_alpha && f.airspeed_mps > 10.0;
+  out.sound.stall_horn = w.stall_horn;
+  out.sound.warning = w.over_g || w.ground_proximity;
   return out;
 }
 

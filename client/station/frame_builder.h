@@ -12,6 +12,7 @@
 #include "client/station/camera.h"
 #include "client/station/hud.h"
 #include "client/station/scene_renderer.h"
+#include "client/station/sound.h"
 #include "client/station/tracers.h"
 
 namespace sortie::station {
@@ -28,6 +29,7 @@ struct FrameChoice {
 struct BuiltFrame {
   SceneFrame scene;
   HudInfo hud;
+  SoundState sound;                  // without the gun (the station adds its trigger)
   bool has_subject = false;          // an aircraft to fly or follow exists
   bool light_aircraft = false;       // draw the six-pack (types without a HUD)
   std::uint32_t subject = 0;

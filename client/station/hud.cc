@@ -247,6 +247,7 @@ void DrawWarnings(ImDrawList& d, ImFont* font, const Warnings& w, int width, int
     y += size * 1.3f;
   };
   if (w.stall) band("STALL");
+  else if (w.stall_horn) band("STALL WARNING");
   if (w.over_g) band("OVER G");
   if (w.ground_proximity) band("PULL UP");
   if (w.out_of_ammunition) band("OUT OF AMMUNITION");

@@ -31,7 +31,8 @@ struct FlightValues {
 };
 
 struct Warnings {
-  bool stall = false;
+  bool stall = false;       // the wing is stalled (the server says)
+  bool stall_horn = false;  // beyond the type's stall-warning angle of attack
   bool over_g = false;
   bool ground_proximity = false;
   bool out_of_ammunition = false;

@@ -93,6 +93,12 @@ int RunStation(const StationOptions& o) {
     mapping = *loaded;
   }
   StationInput input(mapping);
+  std::unique_ptr<SoundOutput> sound;
+  if (auto opened = SoundOutput::Open()) {
+    sound = std::move(*opened);
+  } else {
+    spdlog::warn("station: running silent: {}", opened.error().message);
+  }
 
   link::WorldView view(*models);
   StationLinkOptions link_options;
@@ -173,6 +179,13 @@ int RunStation(const StationOptions& o) {
       built.hud.warnings.banner = "CONNECTION LOST: " + view.LostReason();
     else if (view.State() == link::LinkState::kConnecting)
       built.hud.warnings.banner = station_link.Status();
+    if (sound) {
+      SoundState s = built.sound;
+      if (!built.has_subject) s = SoundState{}, s.engine = SoundState::Engine::kNone;
+      s.gun = command.trigger && built.hud.armed && built.hud.rounds_left > 0;
+      s.warning = s.warning || view.State() == link::LinkState::kLost;
+      sound->Set(s);
+    }
     renderer->Draw(built.scene, (*window)->Width(), (*window)->Height());
     ImDrawList& draw = overlay.value()->Frame();
     ImFont* font = overlay.value()->Font();

@@ -63,6 +63,8 @@ struct VehicleInfo {
   double cruise_airspeed_mps = 0.0;
   double max_airspeed_mps = 0.0;  // the highest airspeed its trim may be asked for
   CircuitSpeeds circuit;          // types with landing gear
+  // A stall-warning horn sounds beyond this angle of attack (0: the type has none).
+  double stall_warning_alpha_rad = 0.0;
 };
 
 // Where a vehicle is and how it moves: the part of its state every generic layer reads

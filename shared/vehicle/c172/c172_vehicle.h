@@ -44,6 +44,10 @@ struct C172Vehicle {
       // final (two more detents).
       .circuit = {.rotate_mps = 28.3, .climb_mps = 37.6, .downwind_mps = 46.3, .approach_mps = 35.0,
                   .base_flap_presses = 1, .final_flap_presses = 2},
+      // The handbook's horn sounds 5 to 10 kt above the stall. Clean at 51 KCAS, 5 kt
+      // above is CL = (51/56)^2 CLmax = 0.83 x 1.47 = 1.22, which the data's lift curve
+      // reaches at about 0.22 rad (CLmax at 0.28 rad).
+      .stall_warning_alpha_rad = 0.22,
   };
 
   // The data's aircraft at its maximum gross weight, 2,300 lb.

@@ -18,6 +18,8 @@
 #include "client/station/overlay.h"
 #include "client/station/scene_renderer.h"
 #include "client/station/sun_position.h"
+#include "client/station/tracers.h"
+#include "shared/vehicle/registry.h"
 #include "shared/geometry/target_meshes.h"
 #include "shared/math/rotation.h"
 #include "shared/math/units.h"
@@ -177,6 +179,42 @@ TEST_F(RenderTest, DuskIsDarkerThanNoon) {
   double sum_a = 0, sum_b = 0;
   for (std::size_t i = 0; i < a.size(); i += 4) sum_a += a[i] + a[i + 1] + a[i + 2], sum_b += b[i] + b[i + 1] + b[i + 2];
   EXPECT_LT(sum_b, 0.7 * sum_a);
+}
+
+TEST_F(RenderTest, ATracerAppearsAfterARoundIsFired) {
+  // The F-16's gun and ballistics; a round fired from beside the chase camera's subject.
+  const auto models = vehicle::VehicleModels::Load();
+  ASSERT_TRUE(models);
+  const weapons::GunType& gun = *vehicle::F16Vehicle::Gun(models->Get<vehicle::F16Vehicle>());
+  const weapons::Ballistics ballistics(gun, 9.80665, true);
+  Tracers tracers(ballistics, gun.max_time_of_flight_s);
+  ViewTarget t;
+  t.position_ned_m = math::Vec3(0.0, 0.0, -1000.0);
+  SceneFrame frame;
+  frame.camera = MakeCamera(View::kChase, t, ViewOptions{}, 60.0 * kDeg);
+  const auto before = Render(frame);
+  wire::Event fired;
+  fired.tick = 1000;
+  fired.type = wire::EventType::kRoundFired;
+  fired.round = 7;
+  fired.position_ned_m = t.position_ned_m + math::Vec3(5.0, 0.0, 0.0);
+  fired.velocity_ned_mps = math::Vec3(1050.0, 0.0, 0.0);
+  tracers.OnEvents({fired}, 1000.0);
+  tracers.Advance(1020.0);  // 20 ms later: 21 m downrange
+  ASSERT_EQ(tracers.Count(), 1u);
+  tracers.AppendLines(frame.lines);
+  ASSERT_EQ(frame.lines.size(), 1u);
+  const auto after = Render(frame);
+  KeepPicture("tracer", after);
+  int changed = 0;
+  for (std::size_t i = 0; i < after.size(); i += 4)
+    changed += std::abs(after[i] - before[i]) + std::abs(after[i + 1] - before[i + 1]) > 60;
+  EXPECT_GT(changed, 3) << "the streak is drawn";
+  // Its impact ends it with a flash.
+  wire::Event impact = fired;
+  impact.type = wire::EventType::kRoundImpact;
+  tracers.OnEvents({impact}, 1020.0);
+  EXPECT_EQ(tracers.Count(), 0u);
 }
 
 TEST(SunPosition, FollowsTheSolsticesAndEquinoxes) {

@@ -56,3 +56,7 @@ add_dependencies(station_test sortie-server sortie-bot sortie-station)
 sortie_add_test(station_input_test
   SOURCES client/station/input_test.cc
   LIBS sortie_station_input sortie_wire)
+
+# The station's frame time (on demand; docs/PERFORMANCE.md).
+sortie_add_benchmark(sortie_station_bench SOURCES bench/station_frame_bench.cc support/no_dlclose.cc
+                     LIBS sortie_station_view benchmark::benchmark)

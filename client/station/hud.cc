@@ -163,7 +163,7 @@ void DrawSixPack(ImDrawList& d, ImFont* font, const FlightValues& f, float size,
   const Attitude att = AttitudeOf(f.q_ned_from_body);
   const float r = 0.46f * size, gap = 0.08f * size;
   const float y = static_cast<float>(height) - 0.5f * size - gap;
-  const float x0 = 0.5f * static_cast<float>(width) - 1.5f * size - gap;
+  const float x0 = 0.5f * static_cast<float>(width) - 2.5f * (size + gap);  // six dials, centred
   const auto centre = [&](int i) { return ImVec2(x0 + i * (size + gap), y); };
   char text[32];
 

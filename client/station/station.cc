@@ -196,7 +196,7 @@ int RunStation(const StationOptions& o) {
         DrawSixPack(draw, font, built.hud.flight, (*window)->Height() / 4.5f, (*window)->Width(), (*window)->Height());
     }
     DrawWarnings(draw, font, built.hud.warnings, (*window)->Width(), (*window)->Height());
-    if (!input.HasDevice() && frame < 300)
+    if (!o.observer && !input.HasDevice() && frame < 300)
       draw.AddText(font, 18.0f, ImVec2(10, 10), IM_COL32(255, 255, 255, 220), "No joystick found: keyboard flying");
     overlay.value()->Render();
 

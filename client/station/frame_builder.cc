@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "shared/atmosphere/us_standard_1976.h"
 #include "shared/vehicle/registry.h"
@@ -50,7 +51,22 @@ BuiltFrame FrameBuilder::Build(const link::WorldView& view, const FrameChoice& c
     o.q_ned_from_body = now->sample.q_ned_from_body;
     const bool target = entity.info.kind() == v1::ENTITY_KIND_TARGET;
     o.color = target ? Eigen::Vector3f(0.42f, 0.45f, 0.30f) : Eigen::Vector3f(0.55f, 0.57f, 0.62f);
+    // Damage: a target blackens as its health goes.
+    if (target && entity.info.max_health() > 0) {
+      const float health = std::clamp(static_cast<float>(now->sample.health) / entity.info.max_health(), 0.0f, 1.0f);
+      o.color = o.color * (0.35f + 0.65f * health) + Eigen::Vector3f(0.25f, 0.05f, 0.0f) * (1.0f - health);
+    }
     if (now->state == link::TrackState::kHeld) o.color *= 0.5f;  // stale: shown dimmed
+    // The afterburner's plume above military power (the F-16 paper's 0.77), for jets.
+    if (!target && now->sample.throttle > 0.77 && mesh == "f16") {
+      const float lit = static_cast<float>((now->sample.throttle - 0.77) / 0.23);
+      const math::Vec3 nozzle = o.position_ned_m + o.q_ned_from_body * math::Vec3(-7.5, 0.0, 0.0);
+      for (int k = 0; k < 8; ++k) {
+        const double a = k * std::numbers::pi / 4.0;
+        const math::Vec3 tip = o.q_ned_from_body * math::Vec3(-4.0 - 3.0 * lit, 0.35 * std::cos(a), 0.35 * std::sin(a));
+        out.scene.lines.push_back({nozzle, nozzle + tip, Eigen::Vector3f(1.0f, 0.55f + 0.3f * lit, 0.2f)});
+      }
+    }
     // The pilot does not see the inside of the own airframe from the cockpit.
     if (id == out.subject && choice.view == View::kCockpit) continue;
     out.scene.objects.push_back(std::move(o));

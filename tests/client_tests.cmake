@@ -49,7 +49,8 @@ sortie_add_test(station_test
 target_compile_definitions(station_test PRIVATE
   SORTIE_SERVER_PATH="$<TARGET_FILE:sortie-server>"
   SORTIE_BOT_PATH="$<TARGET_FILE:sortie-bot>"
-  SORTIE_STATION_PATH="$<TARGET_FILE:sortie-station>")
+  SORTIE_STATION_PATH="$<TARGET_FILE:sortie-station>"
+  SORTIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(station_test sortie-server sortie-bot sortie-station)
 
 # The station's input: axis shaping, mapping files, SDL's virtual joystick.

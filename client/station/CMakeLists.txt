@@ -20,7 +20,8 @@ target_link_libraries(sortie_station_input PUBLIC sortie_core PkgConfig::SDL2 PR
 
 # sortie-station: the program (link thread, input timer, render loop).
 add_executable(sortie-station main.cc station.cc station_link.cc frame_builder.cc)
-target_link_libraries(sortie-station PRIVATE sortie_station_view sortie_station_input sortie_client_view CLI11::CLI11)
+target_link_libraries(sortie-station PRIVATE sortie_station_view sortie_station_input sortie_client_view sortie_dem
+                      CLI11::CLI11)
 # Under the sanitizers, keep Mesa's driver loaded to the end (tests/support/no_dlclose.cc
 # says why), so that a station run by the tests exits with a clean leak report.
 if(SORTIE_SANITIZERS)

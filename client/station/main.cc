@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   app.add_option("--input-rate", o.input_rate_hz, "pilot inputs sent per second (default 250)")
       ->check(CLI::Range(10.0, 1000.0));
   app.add_option("--input-mapping", o.input_mapping, "a TOML file mapping the stick's axes and buttons");
+  app.add_option("--range", o.range_file,
+                 "the server's configuration file: its [range] terrain is loaded and drawn (else flat ground)");
   auto* time_opt = app.add_option("--unix-time", unix_time, "the moment the sun is placed for (default: now)");
   if (auto exit_code = ParseCommandLine(app, argc, argv, "sortie-station")) return *exit_code;
   auto endpoint = link::ParseEndpoint(server);

@@ -240,10 +240,11 @@ std::expected<void, Error> SceneRenderer::Build(const environment::Terrain& terr
                                       math::Vec3(0.0, 0.0, -1.0), colour));
       }
   } else {
-    // The height grid, thinned to at most 400 samples a side (25 m grids over 10 km).
+    // The height grid, thinned to at most 256 samples a side (50 m over a 12 km range
+    // grid of 25 m): llvmpipe draws 130,000 triangles a frame in time, not 320,000.
     flat_ = false;
     const environment::HeightGrid& g = terrain.Grid();
-    const int stride = std::max(1, std::max(g.rows, g.cols) / 400);
+    const int stride = std::max(1, (std::max(g.rows, g.cols) + 255) / 256);
     rows = (g.rows - 1) / stride + 1;
     cols = (g.cols - 1) / stride + 1;
     const double spacing = g.spacing_m * stride;

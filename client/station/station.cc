@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <numbers>
 #include <thread>
 
@@ -21,6 +22,8 @@
 #include "client/station/station_input.h"
 #include "client/station/station_link.h"
 #include "client/station/sun_position.h"
+#include "shared/environment/dem/dem_loader.h"
+#include "shared/environment/dem/range_config_file.h"
 #include "shared/geometry/target_meshes.h"
 #include "shared/vehicle/registry.h"
 
@@ -120,6 +123,20 @@ int RunStation(const StationOptions& o) {
   choice.vertical_fov_rad = o.vertical_fov_deg * std::numbers::pi / 180.0;
   if (!o.record_directory.empty()) std::filesystem::create_directories(o.record_directory);
 
+  // The range's own terrain (--range: the server's description), loaded off the render
+  // thread once the session's origin is known, and used if it is the session's.
+  std::optional<environment::RangeEnvironmentConfig> range_config;
+  if (!o.range_file.empty()) {
+    auto loaded = environment::LoadRangeConfigFile(o.range_file);
+    if (!loaded) {
+      spdlog::error("station: --range: {}", loaded.error().message);
+      return 2;
+    }
+    range_config = std::move(*loaded);
+  }
+  std::future<std::expected<environment::Terrain, Error>> terrain_loading;
+  std::uint32_t terrain_for_session = 0;
+
   link::Histogram frame_us, work_us;
   std::uint64_t frame = 0, lost_at_frame = 0;
   link::LinkState last_state = view.State();
@@ -143,6 +160,33 @@ int RunStation(const StationOptions& o) {
     if (command.next_view) choice.view = NextView(choice.view);
 
     view.Poll(now_s);
+    if (range_config && view.Session().session_id() != 0 && view.Session().session_id() != terrain_for_session &&
+        view.Session().terrain().name() != "flat") {
+      terrain_for_session = view.Session().session_id();
+      const v1::Geodetic& g = view.Session().range_origin();
+      terrain_loading = std::async(std::launch::async, [config = range_config->terrain,
+                                                        origin = geodesy::Geodetic{g.latitude_deg(), g.longitude_deg(),
+                                                                                   g.altitude_m()}]()
+                                                           -> std::expected<environment::Terrain, Error> {
+        auto range_origin = geodesy::RangeOrigin::Make(origin);
+        if (!range_origin) return std::unexpected(range_origin.error());
+        return environment::LoadRangeTerrain(config, *range_origin);
+      });
+    }
+    if (terrain_loading.valid() && terrain_loading.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+      auto terrain = terrain_loading.get();
+      const v1::TerrainInfo& expected = view.Session().terrain();
+      if (!terrain) {
+        spdlog::error("station: the range's terrain: {}", terrain.error().message);
+      } else if (terrain->Checksum() != expected.checksum()) {
+        spdlog::warn("station: --range's terrain '{}' (checksum {:016x}) is not the session's '{}' ({:016x}): "
+                     "flying over flat ground",
+                     terrain->Name(), terrain->Checksum(), expected.name(), expected.checksum());
+      } else {
+        spdlog::info("station: terrain '{}' loaded, the session's", terrain->Name());
+        view.SetTerrain(std::make_shared<const environment::Terrain>(std::move(*terrain)));
+      }
+    }
     // Link state changes, with how many frames went by meanwhile (frames never wait).
     if (view.State() != last_state) {
       if (view.State() == link::LinkState::kLost) {

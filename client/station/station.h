@@ -35,6 +35,9 @@ struct StationOptions {
   double frame_rate_hz = 60.0;   // headless pacing (windows follow the display)
   double input_rate_hz = 250.0;
   std::string input_mapping;     // TOML file (axis_shaping.h)
+  // The range's description (the server's configuration file with its [range] table):
+  // the station loads the same terrain, and uses it when its checksum is the session's.
+  std::string range_file;
   std::optional<double> unix_time;  // the moment the sun is placed for (default: now)
 };
 

@@ -9,192 +9,14 @@
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
 
+#include "shared/common/toml_fields.h"
+#include "shared/environment/dem/range_config_file.h"
 #include "shared/math/units.h"
 
 namespace sortie::server {
 namespace {
 
-// Reads `key` of `table` into `out` if present; fails if present with the wrong type.
-template <class T>
-std::expected<void, Error> Read(const toml::table& table, const std::string& file, const char* key, T& out) {
-  const toml::node* node = table.get(key);
-  if (!node) return {};
-  if constexpr (std::is_same_v<T, std::string>) {
-    if (auto v = node->value<std::string>()) {
-      out = *v;
-      return {};
-    }
-  } else if constexpr (std::is_floating_point_v<T>) {
-    if (auto v = node->value<double>()) {
-      out = *v;
-      return {};
-    }
-  } else {
-    if (auto v = node->value<std::int64_t>(); v && *v >= 0) {
-      out = static_cast<T>(*v);
-      return {};
-    }
-  }
-  const auto& where = node->source().begin;
-  return std::unexpected(Error{file + ":" + std::to_string(where.line) + ": key '" + key + "' has the wrong type"});
-}
-
-std::string Where(const std::string& file, const toml::node& node) {
-  return file + ":" + std::to_string(node.source().begin.line);
-}
-
-// Fails naming the first key of `table` that is not in `known`.
-std::expected<void, Error> CheckKeys(const toml::table& table, const std::string& file,
-                                     const char* section,
-                                     std::initializer_list<std::string_view> known) {
-  for (auto&& [key, node] : table)
-    if (std::find(known.begin(), known.end(), key.str()) == known.end())
-      return std::unexpected(Error{Where(file, node) + ": unknown key '" + std::string(key.str()) +
-                                   "' in " + section});
-  return {};
-}
-
-// Reads a number that must be there.
-std::expected<double, Error> Required(const toml::table& table, const std::string& file,
-                                      const char* section, const char* key) {
-  double value = std::numeric_limits<double>::quiet_NaN();
-  if (auto r = Read(table, file, key, value); !r) return std::unexpected(r.error());
-  if (!table.get(key)) {
-    const auto& where = table.source().begin;
-    return std::unexpected(
-        Error{file + ":" + std::to_string(where.line) + ": " + section + " needs '" + key + "'"});
-  }
-  return value;
-}
-
-std::expected<environment::RunwaySpec, Error> ReadRunway(const toml::table& t,
-                                                         const std::string& file) {
-  constexpr const char* kSection = "[[range.runway]]";
-  if (auto r = CheckKeys(
-          t, file, kSection,
-          {"name", "threshold_latitude_deg", "threshold_longitude_deg", "threshold_north_m",
-           "threshold_east_m", "heading_deg", "length_m", "width_m", "elevation_m"});
-      !r)
-    return std::unexpected(r.error());
-  environment::RunwaySpec spec;
-  if (auto r = Read(t, file, "name", spec.name); !r) return std::unexpected(r.error());
-  const std::string here = file + ":" + std::to_string(t.source().begin.line);
-  if (spec.name.empty()) return std::unexpected(Error{here + ": " + kSection + " needs a 'name'"});
-  const bool geodetic = t.get("threshold_latitude_deg") || t.get("threshold_longitude_deg");
-  const bool local = t.get("threshold_north_m") || t.get("threshold_east_m");
-  if (geodetic == local)
-    return std::unexpected(
-        Error{here + ": runway " + spec.name +
-              " needs its threshold as threshold_latitude_deg and threshold_longitude_deg, or as "
-              "threshold_north_m and threshold_east_m (one pair)"});
-  const auto number = [&](const char* key) { return Required(t, file, kSection, key); };
-  if (geodetic) {
-    auto lat = number("threshold_latitude_deg");
-    if (!lat) return std::unexpected(lat.error());
-    auto lon = number("threshold_longitude_deg");
-    if (!lon) return std::unexpected(lon.error());
-    spec.threshold = environment::GeodeticPoint{*lat, *lon};
-  } else {
-    auto north = number("threshold_north_m");
-    if (!north) return std::unexpected(north.error());
-    auto east = number("threshold_east_m");
-    if (!east) return std::unexpected(east.error());
-    spec.threshold = environment::RangePoint{*north, *east};
-  }
-  auto heading = number("heading_deg");
-  if (!heading) return std::unexpected(heading.error());
-  spec.heading_rad = units::DegToRad(*heading);
-  auto length = number("length_m");
-  if (!length) return std::unexpected(length.error());
-  spec.length_m = *length;
-  auto width = number("width_m");
-  if (!width) return std::unexpected(width.error());
-  spec.width_m = *width;
-  if (t.get("elevation_m")) {
-    auto elevation = number("elevation_m");
-    if (!elevation) return std::unexpected(elevation.error());
-    spec.elevation_m = *elevation;
-  }
-  return spec;
-}
-
-// [range]: the terrain source, the runways and the default weather.
-std::expected<void, Error> ReadRange(const toml::table& range, const std::string& file,
-                                     environment::RangeEnvironmentConfig& out) {
-  const auto check = [](std::expected<void, Error> r) { return r; };
-  if (auto r = CheckKeys(range, file, "[range]",
-                         {"dem", "name", "grid_spacing_m", "radius_m", "no_data_height_m",
-                          "allow_partial_coverage", "runway", "weather"});
-      !r)
-    return r;
-  environment::RangeTerrainConfig& terrain = out.terrain;
-  std::string dem;
-  for (auto r :
-       {check(Read(range, file, "dem", dem)), check(Read(range, file, "name", terrain.name)),
-        check(Read(range, file, "grid_spacing_m", terrain.dem_options.grid_spacing_m)),
-        check(Read(range, file, "radius_m", terrain.dem_options.radius_m)),
-        check(Read(range, file, "no_data_height_m", terrain.dem_options.no_data_height_m))})
-    if (!r) return r;
-  if (const toml::node* partial = range.get("allow_partial_coverage")) {
-    const auto flag = partial->value<bool>();
-    if (!flag)
-      return std::unexpected(
-          Error{Where(file, *partial) + ": key 'allow_partial_coverage' has the wrong type"});
-    terrain.dem_options.allow_partial_coverage = *flag;
-  }
-  if (!dem.empty()) {
-    // Relative to the configuration file, so a range's files travel together.
-    const std::filesystem::path dem_path(dem);
-    terrain.dem =
-        dem_path.is_absolute() ? dem_path : std::filesystem::path(file).parent_path() / dem_path;
-  }
-  if (const toml::node* runways = range.get("runway")) {
-    const toml::array* list = runways->as_array();
-    if (!list)
-      return std::unexpected(
-          Error{Where(file, *runways) + ": 'runway' must be a [[range.runway]] list"});
-    for (const toml::node& item : *list) {
-      const toml::table* runway = item.as_table();
-      if (!runway)
-        return std::unexpected(
-            Error{Where(file, item) + ": a [[range.runway]] entry must be a table"});
-      auto spec = ReadRunway(*runway, file);
-      if (!spec) return std::unexpected(spec.error());
-      terrain.runways.push_back(std::move(*spec));
-    }
-  }
-  if (const toml::node* weather_node = range.get("weather")) {
-    const toml::table* weather = weather_node->as_table();
-    if (!weather)
-      return std::unexpected(
-          Error{Where(file, *weather_node) + ": 'weather' must be a [range.weather] table"});
-    if (auto r = CheckKeys(*weather, file, "[range.weather]",
-                           {"wind_speed_kts", "wind_from_deg", "wind_reference_height_m",
-                            "roughness_length_m", "turbulence"});
-        !r)
-      return r;
-    environment::WeatherConfig& w = out.weather;
-    double speed_kts = w.wind_speed_mps / units::kMetresPerSecondPerKnot;
-    double from_deg = units::RadToDeg(w.wind_from_rad);
-    std::string turbulence = environment::ToString(w.turbulence);
-    for (auto r : {check(Read(*weather, file, "wind_speed_kts", speed_kts)),
-                   check(Read(*weather, file, "wind_from_deg", from_deg)),
-                   check(Read(*weather, file, "wind_reference_height_m", w.reference_height_m)),
-                   check(Read(*weather, file, "roughness_length_m", w.roughness_length_m)),
-                   check(Read(*weather, file, "turbulence", turbulence))})
-      if (!r) return r;
-    w.wind_speed_mps = speed_kts * units::kMetresPerSecondPerKnot;
-    w.wind_from_rad = units::DegToRad(from_deg);
-    const auto severity = environment::ParseTurbulenceSeverity(turbulence);
-    if (!severity) return std::unexpected(severity.error().WithContext(Where(file, *weather_node)));
-    w.turbulence = *severity;
-    // Checked now, at start-up, with the file named; the limits are WindModel's.
-    if (auto model = environment::WindModel::Make(w); !model)
-      return std::unexpected(
-          model.error().WithContext(Where(file, *weather_node) + ": [range.weather]"));
-  }
-  return {};
-}
+using toml_fields::Read;
 
 }  // namespace
 
@@ -295,7 +117,7 @@ std::expected<ServerConfig, Error> ParseServerConfig(int argc, const char* const
       }
     }
     if (const toml::table* range = t["range"].as_table()) {
-      if (auto r = ReadRange(*range, config_file, config.range); !r) return std::unexpected(r.error());
+      if (auto r = environment::ReadRangeTable(*range, config_file, config.range); !r) return std::unexpected(r.error());
     }
     if (const toml::table* origin = t["origin"].as_table()) {
       for (auto r : {check(Read(*origin, config_file, "latitude_deg", s.default_origin.latitude_deg)),

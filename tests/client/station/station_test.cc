@@ -116,6 +116,37 @@ TEST_F(StationTest, AStoppedServerShowsAsLostWhileFramesGoOnAndComesBack) {
   EXPECT_GT(drawn, 40u) << log;
 }
 
+// On the local range's DEM (deploy/local-range.toml): the station given the same file
+// loads the same terrain (its checksum is the session's) and flies a C172 over it.
+TEST(StationOnARange, LoadsTheSessionsTerrainFromTheRangeFile) {
+  const auto dir = sortie::testing::UniqueTestDirectory(::testing::TempDir(), "station-range");
+  const std::string range = SORTIE_SOURCE_DIR "/deploy/local-range.toml";
+  auto server = ServerProcess::Start({SORTIE_SERVER_PATH, dir, "", {"--config", range}});
+  ASSERT_TRUE(server) << server.error();
+  boost::asio::io_context io;
+  link::Link instructor(io);
+  ASSERT_TRUE(instructor.Connect(server->Host(), server->Port()));
+  ASSERT_TRUE(instructor.Hello({v1::ROLE_INSTRUCTOR, server->Token(), "station-test", ""}));
+  v1::CreateSession create;
+  create.set_name("valley");
+  create.set_join_code("5555");
+  auto info = instructor.CreateSession(create);
+  ASSERT_TRUE(info) << info.error().message;
+  v1::InstructorCommand start;
+  start.set_session_id(info->session_id());
+  start.mutable_start();
+  ASSERT_TRUE(instructor.Command(start));
+  const auto run = sortie::testing::RunProcess(
+      {SORTIE_STATION_PATH, "--server", server->Address(), "--session", std::to_string(info->session_id()),
+       "--join-code", "5555", "--callsign", "CUB", "--aircraft", "c172", "--range", range, "--headless", "--width",
+       "320", "--height", "180", "--frames", "120", "--view", "chase", "--screenshot", (dir / "valley.png").string()},
+      dir, std::chrono::seconds(120));
+  const std::string log = run.out + run.err;
+  EXPECT_EQ(run.exit_code, 0) << log;
+  EXPECT_NE(log.find("terrain 'synthetic valley' loaded, the session's"), std::string::npos) << log;
+  ASSERT_TRUE(server->Stop());
+}
+
 TEST_F(StationTest, AnUnreachableServerIsStatedAndTheExitCodeSaysSo) {
   // A port nothing listens on: the server's own port after it has gone.
   const std::string address = server_->Address();

@@ -220,7 +220,7 @@ void DrawSixPack(ImDrawList& d, ImFont* font, const FlightValues& f, float size,
     Dial(d, c, r);
     for (int k = 0; k < 36; k += 3) {
       const double a = k * 10.0 * kDeg - att.heading;
-      char label[4];
+      char label[12];
       std::snprintf(label, sizeof label, "%d", k);
       Text(d, font, 0.12f * size,
            ImVec2(c.x + 0.72f * r * static_cast<float>(std::sin(a)), c.y - 0.72f * r * static_cast<float>(std::cos(a))),

@@ -1,8 +1,11 @@
 // Speed of the station's frame: the out-the-window scene at 1280x720 in SDL's offscreen
 // context (llvmpipe here: no GPU), with N aircraft around the viewer and M tracers in
 // flight, plus the F-16 HUD; glFinish ends each frame so that the renderer's work, not
-// only its command submission, is timed. Run on demand (docs/PERFORMANCE.md):
-//   build/release/bin/sortie_station_bench
+// only its command submission, is timed. Run on demand (docs/PERFORMANCE.md), each
+// configuration in its own process (in one process a configuration measured after
+// another ran up to three times slower: llvmpipe keeps state from the first):
+//   for f in /0/0/ /50/0/ /50/2000/ /200/2000/; do
+//     build/release/bin/sortie_station_bench --benchmark_filter=$f; done
 #include <benchmark/benchmark.h>
 
 #include <epoxy/gl.h>

@@ -158,6 +158,8 @@ int RunStation(const StationOptions& o) {
     last_s = now_s;
     station_link.SetControls(command.controls, command.trigger);
     if (command.next_view) choice.view = NextView(choice.view);
+    choice.options.look_yaw_rad = command.look_yaw_rad;
+    choice.options.look_pitch_rad = command.look_pitch_rad;
 
     view.Poll(now_s);
     if (range_config && view.Session().session_id() != 0 && view.Session().session_id() != terrain_for_session &&

@@ -78,6 +78,14 @@ void StationInput::HandleEvent(const SDL_Event& e) {
       break;
     case SDL_KEYDOWN:
       if (e.key.keysym.sym == SDLK_v && e.key.repeat == 0) next_view_ = true;
+      if (e.key.keysym.sym == SDLK_c && e.key.repeat == 0) mouse_yaw_ = mouse_pitch_ = 0.0;  // look ahead again
+      break;
+    case SDL_MOUSEMOTION:
+      if (e.motion.state & SDL_BUTTON_RMASK) {
+        constexpr double kRadPerPixel = 0.004;
+        mouse_yaw_ = std::clamp(mouse_yaw_ + e.motion.xrel * kRadPerPixel, -2.6, 2.6);
+        mouse_pitch_ = std::clamp(mouse_pitch_ - e.motion.yrel * kRadPerPixel, -0.6, 1.4);
+      }
       break;
     default:
       break;
@@ -130,6 +138,14 @@ PilotCommand StationInput::Sample(double dt) {
     if (button(mapping_.trim_down_button)) buttons |= control::kButtonTrimNoseDown;
     if (button(mapping_.flaps_down_button)) buttons |= control::kButtonFlapsDown;
     if (button(mapping_.flaps_up_button)) buttons |= control::kButtonFlapsUp;
+    // The hat: 60 degrees to a side, 45 up, while held.
+    if (SDL_JoystickNumHats(joystick_) > 0) {
+      const Uint8 hat = SDL_JoystickGetHat(joystick_, 0);
+      if (hat != SDL_HAT_CENTERED) {
+        c.look_yaw_rad = ((hat & SDL_HAT_RIGHT) ? 1.05 : 0.0) - ((hat & SDL_HAT_LEFT) ? 1.05 : 0.0);
+        c.look_pitch_rad = ((hat & SDL_HAT_UP) ? 0.79 : 0.0) - ((hat & SDL_HAT_DOWN) ? 0.3 : 0.0);
+      }
+    }
     const bool view_down = button(mapping_.view_button);
     if (view_down && !view_button_was_down_) next_view_ = true;
     view_button_was_down_ = view_down;
@@ -137,6 +153,10 @@ PilotCommand StationInput::Sample(double dt) {
   c.controls.brake_left = brake_left;
   c.controls.brake_right = brake_right;
   c.controls.buttons = buttons;
+  if (c.look_yaw_rad == 0.0 && c.look_pitch_rad == 0.0) {
+    c.look_yaw_rad = mouse_yaw_;
+    c.look_pitch_rad = mouse_pitch_;
+  }
   c.next_view = next_view_;
   next_view_ = false;
   return c;

@@ -1,7 +1,8 @@
 // The pilot's hands: a joystick, HOTAS or game controller through SDL2 (the first one
 // found, re-opened when one is plugged in), shaped by an InputMapping; the keyboard when
 // there is none (arrows roll and pitch, Z and X the rudder, Page Up/Down the throttle,
-// space the gun, B the brakes, F and Shift+F the flaps, T and G the trim, V the view).
+// space the gun, B the brakes, F and Shift+F the flaps, T and G the trim, V the view;
+// the hat, or the mouse with its right button held, looks around, C looks ahead again).
 // Keyboard deflections ramp while a key is held and return when released, as a stick
 // would. Render thread only (SDL's input is).
 #pragma once
@@ -20,6 +21,10 @@ struct PilotCommand {
   control::PilotControls controls;
   bool trigger = false;
   bool next_view = false;  // pressed since the last sample
+  // Free look in the cockpit: the hat turns the head while held (centred on release),
+  // the mouse dragged with its right button holds it where it is left.
+  double look_yaw_rad = 0.0;
+  double look_pitch_rad = 0.0;
 };
 
 class StationInput {
@@ -53,6 +58,7 @@ class StationInput {
   double key_roll_ = 0.0, key_pitch_ = 0.0, key_yaw_ = 0.0, key_throttle_ = 0.7;
   bool next_view_ = false;
   bool view_button_was_down_ = false;
+  double mouse_yaw_ = 0.0, mouse_pitch_ = 0.0;
 };
 
 }  // namespace sortie::station

@@ -79,7 +79,7 @@ TEST_F(MappingFile, NamesWhatIsWrong) {
 // input opens the first device.
 TEST(VirtualJoystick, AxesBecomeTheSticksOnTheWire) {
   ASSERT_EQ(SDL_Init(SDL_INIT_JOYSTICK | SDL_INIT_GAMECONTROLLER), 0) << SDL_GetError();
-  const int index = SDL_JoystickAttachVirtual(SDL_JOYSTICK_TYPE_FLIGHT_STICK, 4, 4, 0);
+  const int index = SDL_JoystickAttachVirtual(SDL_JOYSTICK_TYPE_FLIGHT_STICK, 4, 4, 1);
   ASSERT_GE(index, 0) << SDL_GetError();
   InputMapping mapping = JoystickMapping();
   mapping.axes[static_cast<int>(Control::kRoll)] = {0, 0.1, 0.0, false, false};
@@ -112,6 +112,13 @@ TEST(VirtualJoystick, AxesBecomeTheSticksOnTheWire) {
     EXPECT_NEAR(wire.stick_pitch(), -0.125f, 1e-4f);
     EXPECT_NEAR(wire.throttle(), 1.0f, 1e-4f);
     EXPECT_TRUE(wire.trigger());
+    // The hat looks right while held, and ahead again when released.
+    ASSERT_EQ(SDL_JoystickSetVirtualHat(stick, 0, SDL_HAT_RIGHT), 0);
+    SDL_JoystickUpdate();
+    EXPECT_NEAR(input.Sample(0.01).look_yaw_rad, 1.05, 1e-9);
+    ASSERT_EQ(SDL_JoystickSetVirtualHat(stick, 0, SDL_HAT_CENTERED), 0);
+    SDL_JoystickUpdate();
+    EXPECT_EQ(input.Sample(0.01).look_yaw_rad, 0.0);
   }
   SDL_JoystickDetachVirtual(index);
   {

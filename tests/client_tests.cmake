@@ -31,8 +31,8 @@ sortie_add_test(bot_flight_test
 # against the World over a simulated network (no sockets, no wall clock), and the state
 # packing the prediction rests on.
 sortie_add_test(prediction_test
-  SOURCES client/link/own_prediction_test.cc client/link/world_view_test.cc
-  LIBS sortie_client_view sortie_server_net)
+  SOURCES client/link/own_prediction_test.cc client/link/world_view_test.cc client/station/frame_builder_test.cc
+  LIBS sortie_client_view sortie_server_net sortie_station_frame)
 
 # The station's rendering in a real offscreen OpenGL context (SDL's offscreen driver on
 # Mesa's llvmpipe; no display), and the sun's position.

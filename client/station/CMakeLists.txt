@@ -19,9 +19,13 @@ add_library(sortie_station_input STATIC axis_shaping.cc station_input.cc)
 target_link_libraries(sortie_station_input PUBLIC sortie_core PkgConfig::SDL2 PRIVATE spdlog::spdlog tomlplusplus::tomlplusplus)
 
 # sortie-station: the program (link thread, input timer, render loop).
-add_executable(sortie-station main.cc station.cc station_link.cc frame_builder.cc)
-target_link_libraries(sortie-station PRIVATE sortie_station_view sortie_station_input sortie_client_view sortie_dem
-                      CLI11::CLI11)
+# From the world view to a frame (scene, instruments, gunsight, sound state): no GL
+# needed, so its tests build frames without a window.
+add_library(sortie_station_frame STATIC frame_builder.cc)
+target_link_libraries(sortie_station_frame PUBLIC sortie_station_view sortie_client_view)
+
+add_executable(sortie-station main.cc station.cc station_link.cc)
+target_link_libraries(sortie-station PRIVATE sortie_station_frame sortie_station_input sortie_dem CLI11::CLI11)
 # Under the sanitizers, keep Mesa's driver loaded to the end (tests/support/no_dlclose.cc
 # says why), so that a station run by the tests exits with a clean leak report.
 if(SORTIE_SANITIZERS)

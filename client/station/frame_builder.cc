@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "shared/atmosphere/us_standard_1976.h"
+#include "shared/weapons/gun_sight.h"
 #include "shared/vehicle/registry.h"
 
 namespace sortie::station {
@@ -29,6 +30,7 @@ FrameBuilder::FrameBuilder(const vehicle::VehicleModels& models) {
     if (ballistics_) return;
     if (const weapons::GunType* gun = V::Gun(models.Get<V>())) {
       ballistics_.emplace(*gun, kGravity, true);
+      gun_ = gun;
       tracers_.emplace(*ballistics_, gun->max_time_of_flight_s);
     }
   });
@@ -120,7 +122,7 @@ BuiltFrame FrameBuilder::Build(const link::WorldView& view, const FrameChoice& c
     // A propeller among the effectors: a piston engine, heard by its rpm.
     const auto& names = entity->second.info.effectors();
     for (int i = 0; i < names.size() && i < static_cast<int>(s.effector_count); ++i)
-      if (names[i] == "propeller_speed_radps") {
+      if (names[i] == "propeller_radps") {
         constexpr double kRatedRadps = 2700.0 * 2.0 * 3.14159265358979 / 60.0;
         out.sound.engine = SoundState::Engine::kPiston;
         out.sound.power = std::clamp((s.effectors[static_cast<std::size_t>(i)] / kRatedRadps - 0.2) / 0.8, 0.0, 1.0);
@@ -136,6 +138,30 @@ BuiltFrame FrameBuilder::Build(const link::WorldView& view, const FrameChoice& c
   w.over_g = f.load_factor_g > 9.0;
   w.ground_proximity = f.height_above_ground_m < 150.0 && -s.velocity_ned_mps.z() < -10.0;
   w.out_of_ammunition = armed && s.rounds_left == 0 && s.rounds_fired > 0;
+  // The gunsight, on the nearest target or other aircraft ahead within the gun's reach.
+  if (armed && gun_ && ballistics_) {
+    const math::Vec3 muzzle = s.position_ned_m + s.q_ned_from_body * gun_->muzzle_body_m;
+    const math::Vec3 round_velocity =
+        s.velocity_ned_mps + s.q_ned_from_body * (gun_->boresight_body * gun_->muzzle_velocity_mps);
+    const math::Vec3 nose = s.q_ned_from_body * math::Vec3::UnitX();
+    double best = 2500.0;
+    for (const auto& [id, entity] : view.Entities()) {
+      if (id == out.subject) continue;
+      const auto other = view.EntityNow(id);
+      if (!other) continue;
+      const math::Vec3 to = other->sample.position_ned_m - muzzle;
+      const double range = to.norm();
+      if (range > best || range < 50.0 || to.dot(nose) < 0.9 * range) continue;  // within 25 degrees of the nose
+      const weapons::SightSolution sight = weapons::SolveSight(*ballistics_, muzzle, round_velocity,
+                                                               other->sample.position_ned_m,
+                                                               other->sample.velocity_ned_mps, gun_->max_time_of_flight_s);
+      if (!sight.valid) continue;
+      best = range;
+      out.hud.pipper_ned_m = other->sample.position_ned_m + sight.time_of_flight_s * other->sample.velocity_ned_mps +
+                             sight.miss_ned_m;
+      out.hud.pipper_range_m = range;
+    }
+  }
   w.stall_horn = stall_warning_alpha > 0.0 && f.alpha_rad > stall_warning_alpha && f.airspeed_mps > 10.0;
   out.sound.stall_horn = w.stall_horn;
   out.sound.warning = w.over_g || w.ground_proximity;

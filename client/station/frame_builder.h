@@ -42,6 +42,7 @@ class FrameBuilder {
   BuiltFrame Build(const link::WorldView& view, const FrameChoice& choice);
 
  private:
+  const weapons::GunType* gun_ = nullptr;  // the armed types' gun
   std::optional<weapons::Ballistics> ballistics_;
   std::optional<Tracers> tracers_;
 };

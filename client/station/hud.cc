@@ -60,6 +60,7 @@ Attitude AttitudeOf(const math::Quat& q) {
 
 void DrawFighterHud(ImDrawList& d, ImFont* font, const Camera& cam, const HudInfo& hud, int width, int height) {
   const FlightValues& f = hud.flight;
+  char text_buffer[32];
   const Attitude att = AttitudeOf(f.q_ned_from_body);
   const float big = std::max(14.0f, height / 40.0f), small = big * 0.8f;
   const ImVec2 centre(0.5f * width, 0.5f * height);
@@ -113,6 +114,17 @@ void DrawFighterHud(ImDrawList& d, ImFont* font, const Camera& cam, const HudInf
       const ImVec2 p = V(*gun);
       d.AddLine(ImVec2(p.x - 12, p.y), ImVec2(p.x + 12, p.y), kHudGreen, 1.5f);
       d.AddLine(ImVec2(p.x, p.y - 12), ImVec2(p.x, p.y + 12), kHudGreen, 1.5f);
+    }
+
+  // The lead-computing pipper: a ring with a dot where the burst will pass the target,
+  // and the range beside it. On the target: fire.
+  if (hud.pipper_ned_m)
+    if (const auto p = ProjectDirection(cam, *hud.pipper_ned_m - cam.position_ned_m, width, height)) {
+      const ImVec2 at = V(*p);
+      d.AddCircle(at, 22.0f, kHudGreen, 32, 2.0f);
+      d.AddCircleFilled(at, 2.5f, kHudGreen);
+      std::snprintf(text_buffer, sizeof text_buffer, "%.1f", hud.pipper_range_m / 1852.0);
+      Text(d, font, small, ImVec2(at.x + 26.0f, at.y - small / 2), kHudGreen, text_buffer);
     }
 
   // Heading tape along the top.

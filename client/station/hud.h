@@ -6,6 +6,7 @@
 // Drawn with Dear ImGui's draw lists over the scene; pure drawing from the values given.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "client/station/camera.h"
@@ -45,6 +46,10 @@ struct HudInfo {
   bool armed = true;            // draws the gun cross and the rounds
   std::uint32_t rounds_left = 0;
   std::string score_line;       // "HITS 12  KILLS 1"
+  // The lead-computing gunsight: where rounds fired now pass the target in front, and
+  // its range (nothing without one within the gun's reach).
+  std::optional<math::Vec3> pipper_ned_m;
+  double pipper_range_m = 0.0;
   double alpha_warning_rad = 0.0;  // the type's stall-warning angle (0: none)
 };
 

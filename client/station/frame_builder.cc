@@ -74,6 +74,9 @@ BuiltFrame FrameBuilder::Build(const link::WorldView& view, const FrameChoice& c
     out.scene.objects.push_back(std::move(o));
   }
 
+  for (const wire::Event& e : view.NewEvents())
+    if (e.type == wire::EventType::kHit && e.other == out.subject && out.subject != 0) ++hits_heard_;
+  out.sound.hits = hits_heard_;
   if (tracers_) {
     tracers_->OnEvents(view.NewEvents(), view.RenderTick());
     tracers_->Advance(view.RenderTick());

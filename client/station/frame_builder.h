@@ -45,6 +45,7 @@ class FrameBuilder {
   const weapons::GunType* gun_ = nullptr;  // the armed types' gun
   std::optional<weapons::Ballistics> ballistics_;
   std::optional<Tracers> tracers_;
+  std::uint64_t hits_heard_ = 0;  // the subject's hits seen in events so far
 };
 
 }  // namespace sortie::station

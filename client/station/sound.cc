@@ -16,6 +16,9 @@ double Wrap(double phase) { return phase - std::floor(phase); }
 void SoundSynth::Render(const SoundState& s, float* out, std::size_t count) {
   const double dt = 1.0 / rate_;
   const double power = std::clamp(s.power, 0.0, 1.0);
+  if (s.hits > hits_heard_) thump_ = 1.0;  // a hit since the last block
+  hits_heard_ = s.hits;
+  const double thump_decay = std::exp(-dt / 0.04);
   for (std::size_t i = 0; i < count; ++i) {
     // White noise, and a low-passed copy for the roar.
     noise_ = noise_ * 1664525u + 1013904223u;
@@ -44,6 +47,11 @@ void SoundSynth::Render(const SoundState& s, float* out, std::size_t count) {
       // The M61 at 100 rounds a second: a buzz of sharp reports.
       gun_phase_ = Wrap(gun_phase_ + 100.0 * dt);
       v += 0.5 * std::exp(-40.0 * gun_phase_) * white;
+    }
+    if (thump_ > 1e-4) {
+      // A hit: a low, fast-decaying burst of the low-passed noise.
+      v += 0.9 * thump_ * noise_low_ * 3.0;
+      thump_ *= thump_decay;
     }
     if (s.stall_horn) {
       horn_phase_ = Wrap(horn_phase_ + kStallHornHz * dt);

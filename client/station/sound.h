@@ -22,6 +22,8 @@ struct SoundState {
   bool gun = false;       // firing
   bool stall_horn = false;
   bool warning = false;   // over-g, pull up, lost link: a beeping tone
+  // Counts the pilot's hits so far: each new one is heard as a short thump.
+  std::uint64_t hits = 0;
 };
 
 // The horn's pitch: a reed horn's, about 1.6 kHz.
@@ -40,6 +42,8 @@ class SoundSynth {
   double t_ = 0.0;
   double engine_phase_ = 0.0, whine_phase_ = 0.0, gun_phase_ = 0.0, horn_phase_ = 0.0, tone_phase_ = 0.0;
   double noise_low_ = 0.0;
+  std::uint64_t hits_heard_ = 0;
+  double thump_ = 0.0;  // the newest hit's envelope, decaying
   std::uint32_t noise_ = 0x12345678u;
 };
 

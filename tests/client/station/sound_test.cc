@@ -63,6 +63,24 @@ TEST(SoundSynth, APistonEngineFiresTwiceARevolution) {
   EXPECT_GT(ShareAt(samples, 80.0, 48000), 5 * ShareAt(samples, 55.0, 48000));
 }
 
+TEST(SoundSynth, AHitIsAThump) {
+  SoundState s;
+  s.engine = SoundState::Engine::kNone;
+  SoundSynth synth(48000);
+  std::vector<float> quiet(4800), hit(4800);
+  synth.Render(s, quiet.data(), quiet.size());
+  s.hits = 1;
+  synth.Render(s, hit.data(), hit.size());
+  double e_quiet = 0, e_hit_start = 0, e_hit_end = 0;
+  for (float x : quiet) e_quiet += x * x;
+  for (std::size_t i = 0; i < 960; ++i) e_hit_start += hit[i] * hit[i];
+  for (std::size_t i = 3840; i < 4800; ++i) e_hit_end += hit[i] * hit[i];
+  EXPECT_EQ(e_quiet, 0.0) << "no engine, no hit: silence";
+  EXPECT_GT(e_hit_start, 1e-3) << "the thump at once";
+  // A 40 ms decay: the last 20 ms of the first 100 carry e^-4 of the first 20 ms.
+  EXPECT_LT(e_hit_end, 0.05 * e_hit_start) << "and faded within 100 ms";
+}
+
 TEST(SoundOutput, TheDiskDriverGetsTheHornInTheSecondHalf) {
   const auto dir = sortie::testing::UniqueTestDirectory(::testing::TempDir(), "sound");
   const std::string file = (dir / "audio.raw").string();

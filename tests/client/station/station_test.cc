@@ -111,9 +111,10 @@ TEST_F(StationTest, AStoppedServerShowsAsLostWhileFramesGoOnAndComesBack) {
   ASSERT_NE(again, std::string::npos) << log;
   // Frames kept coming while the server was stopped: 2.5 s, less the second of
   // silence before the link counts as lost, is about 90 frames at 60 Hz; a loop that
-  // waited on the network would have drawn none.
+  // waited on the network would have drawn none. (More than a handful, not a rate: a
+  // sanitizer build on a loaded machine draws far fewer than 60 a second.)
   const auto drawn = std::stoul(log.substr(log.find(", ", again) + 2));
-  EXPECT_GT(drawn, 40u) << log;
+  EXPECT_GT(drawn, 5u) << log;
 }
 
 // On the local range's DEM (deploy/local-range.toml): the station given the same file

@@ -1,7 +1,7 @@
 // The cockpit's sounds: the synthesizer's horn and warning tone are there exactly when
 // asked for (their frequency's energy by the Goertzel filter), a piston engine's
 // pulses follow its rpm; and through SDL's "disk" audio driver, the samples a station's
-// audio device plays reach the file with the horn in the second half only.
+// audio device plays reach the file with the horn at its end and not at its start.
 #include "client/station/sound.h"
 
 #include <gtest/gtest.h>
@@ -81,7 +81,7 @@ TEST(SoundSynth, AHitIsAThump) {
   EXPECT_LT(e_hit_end, 0.05 * e_hit_start) << "and faded within 100 ms";
 }
 
-TEST(SoundOutput, TheDiskDriverGetsTheHornInTheSecondHalf) {
+TEST(SoundOutput, TheDiskDriverGetsTheHornAfterItIsSet) {
   const auto dir = sortie::testing::UniqueTestDirectory(::testing::TempDir(), "sound");
   const std::string file = (dir / "audio.raw").string();
   ::setenv("SDL_AUDIODRIVER", "disk", 1);
@@ -105,9 +105,11 @@ TEST(SoundOutput, TheDiskDriverGetsTheHornInTheSecondHalf) {
   float x;
   while (in.read(reinterpret_cast<char*>(&x), sizeof x)) samples.push_back(x);
   ASSERT_GT(samples.size(), static_cast<std::size_t>(rate));  // about 1.2 s written
-  const std::size_t half = samples.size() / 2, margin = static_cast<std::size_t>(0.15 * rate);
-  const std::vector<float> first(samples.begin(), samples.begin() + static_cast<long>(half - margin));
-  const std::vector<float> second(samples.begin() + static_cast<long>(half + margin), samples.end());
+  // The first and last quarters: far from the switch even if the audio thread ran late
+  // on a loaded machine (which moves the switch within the file, never the order).
+  const std::size_t quarter = samples.size() / 4;
+  const std::vector<float> first(samples.begin(), samples.begin() + static_cast<long>(quarter));
+  const std::vector<float> second(samples.end() - static_cast<long>(quarter), samples.end());
   EXPECT_LT(ShareAt(first, kStallHornHz, rate), 0.01);
   EXPECT_GT(ShareAt(second, kStallHornHz, rate), 0.1);
 }

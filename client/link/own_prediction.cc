@@ -158,6 +158,13 @@ void OwnPrediction::AdvanceTo(std::uint64_t tick) {
   });
 }
 
+void OwnPrediction::ReplayFromBase(std::uint64_t tick) {
+  current_ = base_->state;
+  current_tick_ = base_->tick;
+  Remember(current_tick_, PoseOf(current_));
+  AdvanceTo(tick);
+}
+
 std::optional<PredictedPose> OwnPrediction::PoseAt(double now_s) {
   if (!base_) return std::nullopt;
   // The tick an input sent now arrives in, and the first one it flies in.
@@ -189,10 +196,7 @@ std::optional<PredictedPose> OwnPrediction::PoseAt(double now_s) {
         shown->q_ned_from_body = offset_rotation_ * raw->q_ned_from_body;
       }
     const std::uint64_t shown_tick = last_shown_tick_;
-    current_ = base_->state;
-    current_tick_ = base_->tick;
-    Remember(current_tick_, PoseOf(current_));
-    AdvanceTo(std::max(target, shown_tick));
+    ReplayFromBase(std::max(target, shown_tick));
     offset_position_m_.setZero();
     offset_rotation_ = math::Quat::Identity();
     if (shown) {
@@ -208,10 +212,7 @@ std::optional<PredictedPose> OwnPrediction::PoseAt(double now_s) {
     }
     rebase_ = false;
   } else if (resimulate_) {
-    const std::uint64_t shown_tick = current_tick_;
-    current_ = base_->state;
-    current_tick_ = base_->tick;
-    AdvanceTo(std::max(target, shown_tick));
+    ReplayFromBase(std::max(target, current_tick_));
   } else if (target > current_tick_) {
     AdvanceTo(target);
   }

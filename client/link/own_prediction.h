@@ -115,6 +115,8 @@ class OwnPrediction {
   control::PilotControls ControlsAt(std::uint64_t tick) const;
   // Steps current_ from current_tick_ to `tick`, recording poses.
   void AdvanceTo(std::uint64_t tick);
+  // Starts again from the server's state and flies to `tick`.
+  void ReplayFromBase(std::uint64_t tick);
   void Remember(std::uint64_t tick, const vehicle::Pose& pose);
   const vehicle::Pose* Remembered(std::uint64_t tick) const;
 

@@ -76,13 +76,14 @@ void WorldView::SetTerrain(std::shared_ptr<const environment::Terrain> terrain) 
   terrain_ = std::move(terrain);
   // The prediction flies over the terrain it was made with: a new one from the next
   // server state on.
-  if (prediction_) {
-    prediction_ = std::make_unique<OwnPrediction>(
-        models_, *terrain_,
-        session_.control_mode() == v1::CONTROL_MODE_ASSISTED ? control::ControlMode::kAssisted
-                                                             : control::ControlMode::kNormal,
-        prediction_options_);
-  }
+  if (prediction_) MakePrediction();
+}
+
+void WorldView::MakePrediction() {
+  const control::ControlMode mode = session_.control_mode() == v1::CONTROL_MODE_ASSISTED
+                                        ? control::ControlMode::kAssisted
+                                        : control::ControlMode::kNormal;
+  prediction_ = std::make_unique<OwnPrediction>(models_, *terrain_, mode, prediction_options_);
 }
 
 void WorldView::TakeJoined(const v1::Joined& joined) {
@@ -92,11 +93,7 @@ void WorldView::TakeJoined(const v1::Joined& joined) {
   for (const v1::EntityInfo& info : session_.entities()) entities_[info.entity_id()].info = info;
   if (!terrain_ || terrain_->Name() != session_.terrain().name() || terrain_->Checksum() != session_.terrain().checksum())
     terrain_ = FlatTerrainOf(session_);
-  prediction_ = std::make_unique<OwnPrediction>(
-      models_, *terrain_,
-      session_.control_mode() == v1::CONTROL_MODE_ASSISTED ? control::ControlMode::kAssisted
-                                                           : control::ControlMode::kNormal,
-      prediction_options_);
+  MakePrediction();
   clock_ = ServerClock{};
   state_ = LinkState::kConnecting;
   lost_reason_.clear();

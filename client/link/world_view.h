@@ -77,6 +77,8 @@ class WorldView {
   std::uint32_t OwnEntityId() const { return own_id_; }
   const v1::SessionInfo& Session() const { return session_; }
   const environment::Terrain& Terrain() const { return *terrain_; }
+  // The same, shared: a holder keeps it alive, so a new terrain never reuses its address.
+  std::shared_ptr<const environment::Terrain> SharedTerrain() const { return terrain_; }
   void SetTerrain(std::shared_ptr<const environment::Terrain> terrain);
 
   // The tick others are shown at: the server's newest minus the interpolation delay
@@ -119,6 +121,8 @@ class WorldView {
     std::optional<std::string> lost;
   };
 
+  // A fresh prediction over the current terrain in the session's control mode.
+  void MakePrediction();
   void TakeJoined(const v1::Joined& joined);
   void TakeSnapshot(const Arrived& arrived);
   void TakeEvents(const v1::EventBatch& batch);

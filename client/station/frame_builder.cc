@@ -126,7 +126,7 @@ BuiltFrame FrameBuilder::Build(const link::WorldView& view, const FrameChoice& c
     const auto& names = entity->second.info.effectors();
     for (int i = 0; i < names.size() && i < static_cast<int>(s.effector_count); ++i)
       if (names[i] == "propeller_radps") {
-        constexpr double kRatedRadps = 2700.0 * 2.0 * 3.14159265358979 / 60.0;
+        constexpr double kRatedRadps = 2700.0 * 2.0 * std::numbers::pi / 60.0;  // the engine's 2,700 rpm
         out.sound.engine = SoundState::Engine::kPiston;
         out.sound.power = std::clamp((s.effectors[static_cast<std::size_t>(i)] / kRatedRadps - 0.2) / 0.8, 0.0, 1.0);
       }

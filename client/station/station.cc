@@ -117,7 +117,7 @@ int RunStation(const StationOptions& o) {
   FrameBuilder builder(*models);
   std::unique_ptr<SceneRenderer> renderer = MakeRenderer(view.Terrain());
   if (!renderer) return 1;
-  std::string terrain_key = view.Terrain().Name() + std::to_string(view.Terrain().Checksum());
+  std::shared_ptr<const environment::Terrain> drawn_terrain = view.SharedTerrain();
   FrameChoice choice;
   choice.view = o.view;
   choice.vertical_fov_rad = o.vertical_fov_deg * std::numbers::pi / 180.0;
@@ -201,11 +201,10 @@ int RunStation(const StationOptions& o) {
       last_state = view.State();
     }
     // The session's terrain arrives with the join: the renderer follows it.
-    const std::string key = view.Terrain().Name() + std::to_string(view.Terrain().Checksum());
-    if (key != terrain_key) {
-      renderer = MakeRenderer(view.Terrain());
+    if (view.SharedTerrain() != drawn_terrain) {
+      drawn_terrain = view.SharedTerrain();
+      renderer = MakeRenderer(*drawn_terrain);
       if (!renderer) return 1;
-      terrain_key = key;
     }
     if (o.observer && !o.follow.empty()) {
       for (const auto& [id, e] : view.Entities())

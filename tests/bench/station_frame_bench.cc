@@ -90,14 +90,7 @@ void BM_StationFrame(benchmark::State& bench) {
   };
   // llvmpipe compiles its shader variants on first use: not part of a frame's cost.
   for (int i = 0; i < 60; ++i) draw_frame();
-  for (auto _ : bench) {
-    c.renderer->Draw(frame, 1280, 720);
-    ImDrawList& draw = c.overlay->Frame();
-    DrawFighterHud(draw, c.overlay->Font(), frame.camera, hud, 1280, 720);
-    c.overlay->Render();
-    glFinish();
-    c.window->Swap();
-  }
+  for (auto _ : bench) draw_frame();
   bench.counters["fps"] = benchmark::Counter(static_cast<double>(bench.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_StationFrame)->Args({0, 0})->Args({50, 0})->Args({50, 2000})->Args({200, 2000})->Unit(benchmark::kMillisecond)

@@ -119,6 +119,8 @@ target_sources(sortie_core PRIVATE
 target_link_libraries(sortie_core PRIVATE sortie_c172_data)
 
 add_subdirectory(wire)
+# Motion platforms: cueing and kinematics (shared/motion/README.md).
+add_subdirectory(motion)
 add_subdirectory(tools)
 # DEM loading through GDAL: I/O, so beside sortie_core, never inside it.
 add_subdirectory(environment/dem)

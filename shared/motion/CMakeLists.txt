@@ -1,0 +1,9 @@
+# Motion platforms, without I/O (the drivers and the loop are in client/motion/): what a
+# platform's geometry lets it do (kinematics) and what to ask of it (cueing). Both are
+# deterministic and allocate nothing per update.
+
+# ---- Kinematics: poses to actuator values, reachability, actuator limits.
+
+# ---- Cueing: the classical washout, its filters and the special effects.
+add_library(sortie_motion_cueing STATIC washout.cc motion_effects.cc)
+target_link_libraries(sortie_motion_cueing PUBLIC sortie_core)

@@ -5,3 +5,13 @@
 sortie_add_test(motion_cueing_test
   SOURCES shared/motion/washout_test.cc shared/motion/motion_effects_test.cc
   LIBS sortie_motion_cueing)
+
+# Platform kinematics (Stewart linear and rotary, 3-RPS, 2-DOF seat), reachability, the
+# actuator limiter, and the geometry's TOML reader.
+sortie_add_test(motion_kinematics_test
+  SOURCES
+    shared/motion/platform_kinematics_test.cc
+    shared/motion/actuator_limiter_test.cc
+    client/motion/geometry_config_test.cc
+  LIBS sortie_motion_kinematics sortie_motion_config)
+target_compile_definitions(motion_kinematics_test PRIVATE SORTIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

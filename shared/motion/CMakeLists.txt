@@ -3,6 +3,11 @@
 # deterministic and allocate nothing per update.
 
 # ---- Kinematics: poses to actuator values, reachability, actuator limits.
+add_library(sortie_motion_kinematics STATIC
+  platform_geometry.cc
+  platform_kinematics.cc
+  actuator_limiter.cc)
+target_link_libraries(sortie_motion_kinematics PUBLIC sortie_core)
 
 # ---- Cueing: the classical washout, its filters and the special effects.
 add_library(sortie_motion_cueing STATIC washout.cc motion_effects.cc)

@@ -157,12 +157,22 @@ int Run(int argc, char** argv) {
   double wind_kt = 0.0, wind_from = 0.0;
   std::string turbulence = "none";
   std::uint64_t weather_seed = 0;
+  std::uint32_t cloud_oktas = 0;
+  double cloud_base_m = 1500.0;
+  std::optional<double> cloud_tops_m;
   const auto add_weather = [&](CLI::App* c) {
     c->add_option("--wind-kt", wind_kt, "steady wind at 10 m above the ground, knots (0..100)");
     c->add_option("--wind-from", wind_from, "direction the wind blows from, degrees true (0..360)");
     c->add_option("--turbulence", turbulence, "none, light, moderate or severe (Dryden, MIL-F-8785C)")
         ->check(CLI::IsMember({"none", "light", "moderate", "severe"}));
     c->add_option("--weather-seed", weather_seed, "the gusts' seed (default: the server picks)");
+    c->add_option("--cloud-oktas", cloud_oktas,
+                  "a cloud layer's coverage in eighths: 0 clear, FEW 1-2, SCT 3-4, BKN 5-7, OVC 8 "
+                  "(default 0)");
+    c->add_option("--cloud-base-m", cloud_base_m,
+                  "the layer's base, m above mean sea level (default 1500)");
+    c->add_option("--cloud-tops-m", cloud_tops_m,
+                  "the layer's tops, m above mean sea level (default base + 1000)");
   };
   add_weather(create);
   CLI::App* list = session->add_subcommand("list", "list the server's sessions");
@@ -236,7 +246,7 @@ int Run(int argc, char** argv) {
   CLI::App* remove_target = target->add_subcommand("remove", "take a target off the range");
   remove_target->add_option("SESSION", session_id, "session id")->required();
   remove_target->add_option("ENTITY", entity_id, "target (entity) id")->required();
-  CLI::App* weather = app.add_subcommand("weather", "set a session's wind and turbulence");
+  CLI::App* weather = app.add_subcommand("weather", "set a session's wind, turbulence and clouds");
   weather->add_option("SESSION", session_id, "session id")->required();
   add_weather(weather);
   CLI::App* score = app.add_subcommand("score", "a session's gunnery scores");
@@ -286,12 +296,18 @@ int Run(int argc, char** argv) {
                                  : turbulence == "severe"   ? v1::TURBULENCE_SEVERE
                                                             : v1::TURBULENCE_NONE);
   weather_request.set_seed(weather_seed);
+  if (cloud_oktas > 0) {
+    weather_request.set_cloud_coverage_oktas(cloud_oktas);
+    weather_request.set_cloud_base_m(cloud_base_m);
+    weather_request.set_cloud_tops_m(cloud_tops_m.value_or(cloud_base_m + 1000.0));
+  }
   v1::CreateSession create_request;
   if (create->parsed()) {
     create_request.set_control_mode(control_mode == "assisted" ? v1::CONTROL_MODE_ASSISTED : v1::CONTROL_MODE_NORMAL);
     create_request.set_spawn_in_air(spawn_in_air);
     // Only a weather given here overrides the range's default.
-    for (const char* option : {"--wind-kt", "--wind-from", "--turbulence", "--weather-seed"})
+    for (const char* option : {"--wind-kt", "--wind-from", "--turbulence", "--weather-seed",
+                               "--cloud-oktas", "--cloud-base-m", "--cloud-tops-m"})
       if (create->count(option) > 0) *create_request.mutable_weather() = weather_request;
     create_request.set_name(name);
     create_request.set_join_code(join_code);

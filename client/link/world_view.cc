@@ -130,6 +130,8 @@ void WorldView::TakeEvents(const v1::EventBatch& batch) {
     }
     ++stats_.events;
     if (e.has_entity_info() && e.entity_info().entity_id() != 0) entities_[e.entity_info().entity_id()].info = e.entity_info();
+    if (event->type == wire::EventType::kWeather && e.has_weather())
+      *session_.mutable_weather() = e.weather();
     const auto it = entities_.find(event->entity);
     const bool gone = event->type == wire::EventType::kRemoved ||
                       (event->type == wire::EventType::kDestroyed && it != entities_.end() &&

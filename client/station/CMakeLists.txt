@@ -10,7 +10,8 @@ add_library(sortie_station_view STATIC
   hud.cc
   overlay.cc
   sound.cc
-  tracers.cc)
+  tracers.cc
+  cloud_deck.cc)
 target_link_libraries(sortie_station_view PUBLIC sortie_core PkgConfig::SDL2 PkgConfig::epoxy PkgConfig::imgui
                       PkgConfig::stb)
 

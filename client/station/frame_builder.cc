@@ -22,6 +22,15 @@ std::string MeshOf(const v1::EntityInfo& info) {
   return info.mesh();
 }
 
+// The session's cloud layer as the renderer draws it (none when clear).
+CloudDeck DeckOf(const v1::Weather& w) {
+  CloudDeck deck;
+  deck.coverage_oktas = static_cast<int>(std::min(w.cloud_coverage_oktas(), 8u));
+  deck.base_m = w.cloud_base_m();
+  deck.tops_m = w.cloud_tops_m();
+  return deck;
+}
+
 }  // namespace
 
 FrameBuilder::FrameBuilder(const vehicle::VehicleModels& models) {
@@ -39,6 +48,7 @@ FrameBuilder::FrameBuilder(const vehicle::VehicleModels& models) {
 BuiltFrame FrameBuilder::Build(const link::WorldView& view, const FrameChoice& choice) {
   BuiltFrame out;
   out.scene.sun_ned = choice.sun_ned;
+  out.scene.clouds = DeckOf(view.Session().weather());
   const std::uint32_t own = view.OwnEntityId();
   out.subject = own != 0 ? own : choice.follow.value_or(0);
 

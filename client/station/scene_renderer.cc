@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 
 namespace sortie::station {
 namespace {
@@ -20,9 +21,16 @@ void main() {
 )";
 
 // The colour of the sky along a ray (and of the haze below the horizon), shared by the
-// sky and by everything that fades into it.
+// sky and by everything that fades into it. The cloud deck changes it: under a deck
+// the sky beyond the deck's planes greys (deck_above), above one the haze below whitens
+// (deck_below), and inside a cloud everything is its fog.
 constexpr const char* kSkyColour = R"(
 uniform vec3 sun;  // towards the sun
+uniform vec3 deck_colour;
+uniform float deck_above;  // 0 .. 1: how much of the sky overhead the deck hides
+uniform float deck_below;
+uniform vec3 fog_colour;
+uniform float fog;         // 0 .. 1: how deep in cloud the camera is
 const vec3 zenith = vec3(0.20, 0.40, 0.80);
 const vec3 horizon = vec3(0.60, 0.74, 0.92);
 const vec3 haze = vec3(0.64, 0.66, 0.62);
@@ -35,8 +43,9 @@ vec3 SkyColour(vec3 d) {
   vec3 dusk = mix(vec3(0.05, 0.06, 0.12), vec3(0.85, 0.45, 0.25), smoothstep(-0.12, 0.0, sun_up));
   c = mix(dusk * (up >= 0.0 ? 1.0 : 0.7), c, day);
   float toward = max(dot(d, sun), 0.0);
-  if (up >= -0.02) c += vec3(1.0, 0.8, 0.5) * (0.25 * pow(toward, 32.0) + (toward > 0.99996 ? 4.0 : 0.0));
-  return c;
+  if (up >= -0.02) c += (1.0 - deck_above) * vec3(1.0, 0.8, 0.5) * (0.25 * pow(toward, 32.0) + (toward > 0.99996 ? 4.0 : 0.0));
+  c = mix(c, deck_colour, up >= 0.0 ? deck_above : deck_below);
+  return mix(c, fog_colour, fog);
 }
 )";
 
@@ -75,14 +84,52 @@ in vec3 world_normal;
 in vec3 base;
 out vec4 colour;
 uniform float visibility;
+uniform float deck_base_down;  // the deck's base, NED down relative to the camera
+uniform float deck_shade;      // 0 .. 1: how much of the sun the deck takes below it
 void main() {
   vec3 n = normalize(world_normal);
   float day = smoothstep(-0.12, 0.25, -sun.z);
-  float light = 0.35 + 0.65 * max(dot(n, sun), 0.0) * day;
+  float direct = relative.z > deck_base_down ? 1.0 - deck_shade : 1.0;
+  float light = (0.35 + 0.65 * max(dot(n, sun), 0.0) * day * direct) * (relative.z > deck_base_down ? 1.0 - 0.3 * deck_shade : 1.0);
   vec3 lit = base * light * mix(0.25, 1.0, day);
   float distance = length(relative);
   float clear = exp(-3.0 * distance / visibility);
   colour = vec4(mix(SkyColour(normalize(relative) * vec3(1.0, 1.0, 0.0) + vec3(0.0, 0.0, 0.001)), lit, clear), 1.0);
+}
+)";
+
+// A cloud plane: a square of `radius` about the camera at `plane_down` (NED, relative
+// to the camera), its cover the deck's pattern where it is.
+constexpr const char* kCloudVertex = R"(#version 330 core
+uniform mat4 view_projection;
+uniform float radius;
+uniform float plane_down;
+out vec3 relative;
+void main() {
+  vec2 corner = vec2(float((gl_VertexID == 1 || gl_VertexID == 2 || gl_VertexID == 4) ? 1 : -1),
+                     float((gl_VertexID == 2 || gl_VertexID == 4 || gl_VertexID == 5) ? 1 : -1));
+  relative = vec3(corner * radius, plane_down);
+  gl_Position = view_projection * vec4(relative, 1.0);
+}
+)";
+
+constexpr const char* kCloudFragment = R"(
+in vec3 relative;
+out vec4 colour;
+uniform vec2 camera_north_east;
+uniform float visibility;
+uniform vec3 plane_colour;  // lit from above, or the underside's grey
+void main() {
+  vec2 at = camera_north_east + relative.xy;
+  float cover = CloudCover(at);
+  if (cover <= 0.002) discard;
+  // Thicker cells (a higher pattern) are darker underneath and brighter on top.
+  float thick = clamp((CloudPattern(at) - 0.3) * 2.5, 0.0, 1.0);
+  vec3 c = plane_colour * mix(1.05, 0.85, thick * step(0.0, -relative.z) + (1.0 - thick) * step(0.0, relative.z));
+  float distance = length(relative);
+  float clear = exp(-3.0 * distance / visibility);
+  vec3 hazed = mix(SkyColour(normalize(relative) * vec3(1.0, 1.0, 0.0) + vec3(0.0, 0.0, 0.001)), c, clear);
+  colour = vec4(hazed, cover);
 }
 )";
 
@@ -162,6 +209,64 @@ Vertex MakeVertex(const math::Vec3& p, const math::Vec3& n, const Eigen::Vector3
                 {c.x(), c.y(), c.z()}};
 }
 
+double SmoothStep(double e0, double e1, double x) {
+  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+// What the cloud deck does to the air around the camera this frame (kSkyColour's and
+// the lit shader's uniforms).
+struct DeckAir {
+  float deck_above = 0.0f, deck_below = 0.0f, fog = 0.0f;
+  float deck_base_down = 1e9f, deck_shade = 0.0f;
+  float visibility_m = 25000.0f;
+  Eigen::Vector3f underside{0.7f, 0.7f, 0.7f}, topside{1.0f, 1.0f, 1.0f},
+      deck_colour{0.7f, 0.7f, 0.7f}, fog_colour{0.8f, 0.8f, 0.8f};
+};
+
+DeckAir AirOf(const SceneFrame& frame) {
+  DeckAir air;
+  const CloudDeck& deck = frame.clouds;
+  const double altitude = -frame.camera.position_ned_m.z();
+  const double sun_up = -frame.sun_ned.normalized().z();
+  const float daylight = static_cast<float>(0.25 + 0.75 * SmoothStep(-0.12, 0.25, sun_up));
+  const double cover = deck.Present() ? std::clamp(deck.coverage_oktas, 0, 8) / 8.0 : 0.0;
+  // The underside greys as the deck closes and thickens; the tops are white in the sun.
+  const double thickness =
+      deck.Present() ? std::clamp((deck.tops_m - deck.base_m) / 3000.0, 0.0, 1.0) : 0.0;
+  air.underside = Eigen::Vector3f(0.78f, 0.80f, 0.84f) *
+                  static_cast<float>((1.0 - 0.25 * cover) * (1.0 - 0.25 * thickness)) * daylight;
+  air.topside = Eigen::Vector3f(0.96f, 0.96f, 0.97f) *
+                static_cast<float>(0.6 + 0.4 * std::clamp(sun_up * 2.0, 0.0, 1.0)) * daylight;
+  air.fog_colour = 0.5f * (air.underside + air.topside);
+  double visibility = frame.visibility_m;
+  if (deck.Present()) {
+    const bool below = altitude<deck.base_m, above = altitude> deck.tops_m;
+    air.deck_colour = below ? air.underside : air.topside;
+    air.deck_above = below ? static_cast<float>(0.95 * cover * cover) : 0.0f;
+    air.deck_below = above ? static_cast<float>(cover) : 0.0f;
+    air.fog = static_cast<float>(InCloud(deck, frame.camera.position_ned_m));
+    air.deck_base_down = static_cast<float>(altitude - deck.base_m);
+    air.deck_shade = static_cast<float>(0.75 * cover);
+    // Under an overcast the air is murkier; in cloud, 150 m.
+    if (below) visibility *= 1.0 - 0.6 * cover * cover;
+    visibility = 1.0 / (1.0 / visibility + air.fog / kInCloudVisibilityM);
+  }
+  air.visibility_m = static_cast<float>(visibility);
+  return air;
+}
+
+void SetAir(GLuint program, const DeckAir& air, const Eigen::Vector3f& sun) {
+  glUniform3f(glGetUniformLocation(program, "sun"), sun.x(), sun.y(), sun.z());
+  glUniform3f(glGetUniformLocation(program, "deck_colour"), air.deck_colour.x(),
+              air.deck_colour.y(), air.deck_colour.z());
+  glUniform1f(glGetUniformLocation(program, "deck_above"), air.deck_above);
+  glUniform1f(glGetUniformLocation(program, "deck_below"), air.deck_below);
+  glUniform3f(glGetUniformLocation(program, "fog_colour"), air.fog_colour.x(), air.fog_colour.y(),
+              air.fog_colour.z());
+  glUniform1f(glGetUniformLocation(program, "fog"), air.fog);
+}
+
 Eigen::Vector3f GroundColour(environment::Surface surface, double height_m, double slope) {
   switch (surface) {
     case environment::Surface::kWater:
@@ -206,7 +311,7 @@ SceneRenderer::~SceneRenderer() {
   free(lines_);
   for (auto& [name, b] : meshes_) free(b);
   if (empty_vao_) glDeleteVertexArrays(1, &empty_vao_);
-  for (GLuint p : {sky_program_, lit_program_, line_program_})
+  for (GLuint p : {sky_program_, lit_program_, line_program_, cloud_program_})
     if (p) glDeleteProgram(p);
 }
 
@@ -218,6 +323,10 @@ std::expected<void, Error> SceneRenderer::Build(const environment::Terrain& terr
   auto lit = Link(kLitVertex, header + kSkyColour + kLitFragment, "lit");
   if (!lit) return std::unexpected(lit.error());
   lit_program_ = *lit;
+  auto cloud =
+      Link(kCloudVertex, header + kSkyColour + kCloudPatternGlsl + kCloudFragment, "cloud");
+  if (!cloud) return std::unexpected(cloud.error());
+  cloud_program_ = *cloud;
   auto line = Link(kLineVertex, kLineFragment, "line");
   if (!line) return std::unexpected(line.error());
   line_program_ = *line;
@@ -315,9 +424,9 @@ void SceneRenderer::AddMesh(const std::string& name, const geometry::TriangleMes
   buffer.count = static_cast<GLsizei>(vertices.size());
 }
 
-void SceneRenderer::DrawLit(const Buffer& b, const Eigen::Matrix4f& view_projection, const math::Vec3& camera,
-                            const math::Vec3& origin, const math::Quat& rotation, const Eigen::Vector3f& tint,
-                            const SceneFrame& frame, bool indexed) {
+void SceneRenderer::DrawLit(const Buffer& b, const Eigen::Matrix4f& view_projection,
+                            const math::Vec3& camera, const math::Vec3& origin,
+                            const math::Quat& rotation, const Eigen::Vector3f& tint, bool indexed) {
   Eigen::Matrix4d model = Eigen::Matrix4d::Identity();
   model.topLeftCorner<3, 3>() = rotation.toRotationMatrix();
   model.topRightCorner<3, 1>() = origin - camera;
@@ -325,7 +434,6 @@ void SceneRenderer::DrawLit(const Buffer& b, const Eigen::Matrix4f& view_project
   glUniformMatrix4fv(glGetUniformLocation(lit_program_, "model"), 1, GL_FALSE, m.data());
   glUniformMatrix4fv(glGetUniformLocation(lit_program_, "view_projection"), 1, GL_FALSE, view_projection.data());
   glUniform3f(glGetUniformLocation(lit_program_, "tint"), tint.x(), tint.y(), tint.z());
-  glUniform1f(glGetUniformLocation(lit_program_, "visibility"), static_cast<float>(frame.visibility_m));
   glBindVertexArray(b.vao);
   if (indexed)
     glDrawElements(GL_TRIANGLES, b.count, GL_UNSIGNED_INT, nullptr);
@@ -338,6 +446,7 @@ void SceneRenderer::Draw(const SceneFrame& frame, int width, int height) {
   const Eigen::Matrix4f projection = ProjectionMatrix(cam, static_cast<double>(width) / height);
   const Eigen::Matrix4f view_projection = projection * RotationMatrix(cam);
   const Eigen::Vector3f sun = frame.sun_ned.normalized().cast<float>();
+  const DeckAir air = AirOf(frame);
   glViewport(0, 0, width, height);
   glDisable(GL_BLEND);
   glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
@@ -348,7 +457,7 @@ void SceneRenderer::Draw(const SceneFrame& frame, int width, int height) {
   glUseProgram(sky_program_);
   const Eigen::Matrix4f clip_to_ned = view_projection.inverse();
   glUniformMatrix4fv(glGetUniformLocation(sky_program_, "clip_to_ned"), 1, GL_FALSE, clip_to_ned.data());
-  glUniform3f(glGetUniformLocation(sky_program_, "sun"), sun.x(), sun.y(), sun.z());
+  SetAir(sky_program_, air, sun);
   glBindVertexArray(empty_vao_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
 
@@ -358,7 +467,10 @@ void SceneRenderer::Draw(const SceneFrame& frame, int width, int height) {
   // below (a crash) should still be seen.
   glDisable(GL_CULL_FACE);
   glUseProgram(lit_program_);
-  glUniform3f(glGetUniformLocation(lit_program_, "sun"), sun.x(), sun.y(), sun.z());
+  SetAir(lit_program_, air, sun);
+  glUniform1f(glGetUniformLocation(lit_program_, "visibility"), air.visibility_m);
+  glUniform1f(glGetUniformLocation(lit_program_, "deck_base_down"), air.deck_base_down);
+  glUniform1f(glGetUniformLocation(lit_program_, "deck_shade"), air.deck_shade);
   math::Vec3 ground_origin = terrain_.origin_ned_m;
   if (flat_) {
     const double half = 40.0 * flat_spacing_m_;
@@ -366,20 +478,20 @@ void SceneRenderer::Draw(const SceneFrame& frame, int width, int height) {
                                std::round(cam.position_ned_m.y() / flat_spacing_m_) * flat_spacing_m_ - half,
                                -flat_height_m_);
   }
-  DrawLit(terrain_, view_projection, cam.position_ned_m, ground_origin, math::Quat::Identity(), {1.0f, 1.0f, 1.0f},
-          frame, true);
+  DrawLit(terrain_, view_projection, cam.position_ned_m, ground_origin, math::Quat::Identity(),
+          {1.0f, 1.0f, 1.0f}, true);
   if (runways_.count > 0) {
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(-2.0f, -2.0f);
-    DrawLit(runways_, view_projection, cam.position_ned_m, math::Vec3::Zero(), math::Quat::Identity(),
-            {1.0f, 1.0f, 1.0f}, frame, false);
+    DrawLit(runways_, view_projection, cam.position_ned_m, math::Vec3::Zero(),
+            math::Quat::Identity(), {1.0f, 1.0f, 1.0f}, false);
     glDisable(GL_POLYGON_OFFSET_FILL);
   }
   for (const SceneObject& o : frame.objects) {
     const auto it = meshes_.find(o.mesh);
     if (it == meshes_.end()) continue;
-    DrawLit(it->second, view_projection, cam.position_ned_m, o.position_ned_m, o.q_ned_from_body, o.color, frame,
-            false);
+    DrawLit(it->second, view_projection, cam.position_ned_m, o.position_ned_m, o.q_ned_from_body,
+            o.color, false);
   }
 
   if (!frame.lines.empty()) {
@@ -402,6 +514,40 @@ void SceneRenderer::Draw(const SceneFrame& frame, int width, int height) {
     glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<const void*>(3 * sizeof(float)));
     glLineWidth(1.0f);
     glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(frame.lines.size() * 2));
+  }
+
+  // The cloud deck last, blended over what is behind it (without writing depth): its
+  // base when the camera is below its tops, its tops when above its base (inside:
+  // both), each a square as wide as the far plane about the camera.
+  if (frame.clouds.Present()) {
+    const CloudDeck& deck = frame.clouds;
+    const double altitude = -cam.position_ned_m.z();
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glUseProgram(cloud_program_);
+    SetAir(cloud_program_, air, sun);
+    glUniformMatrix4fv(glGetUniformLocation(cloud_program_, "view_projection"), 1, GL_FALSE,
+                       view_projection.data());
+    glUniform1f(glGetUniformLocation(cloud_program_, "radius"),
+                static_cast<float>(cam.far_m * 0.7));
+    glUniform2f(glGetUniformLocation(cloud_program_, "camera_north_east"),
+                static_cast<float>(cam.position_ned_m.x()),
+                static_cast<float>(cam.position_ned_m.y()));
+    glUniform1f(glGetUniformLocation(cloud_program_, "visibility"), air.visibility_m);
+    glUniform1i(glGetUniformLocation(cloud_program_, "cloud_oktas"), deck.coverage_oktas);
+    glBindVertexArray(empty_vao_);
+    for (const double plane_m : {deck.base_m, deck.tops_m}) {
+      const bool seen = plane_m == deck.base_m ? altitude < deck.tops_m : altitude > deck.base_m;
+      if (!seen) continue;
+      const Eigen::Vector3f& c = altitude < plane_m ? air.underside : air.topside;
+      glUniform1f(glGetUniformLocation(cloud_program_, "plane_down"),
+                  static_cast<float>(altitude - plane_m));
+      glUniform3f(glGetUniformLocation(cloud_program_, "plane_colour"), c.x(), c.y(), c.z());
+      glDrawArrays(GL_TRIANGLES, 0, 6);
+    }
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
   }
   glBindVertexArray(0);
   glUseProgram(0);

@@ -2,9 +2,12 @@
 // with the sun's disk and glow, haze below the horizon; the range's terrain (its height
 // grid lit by the sun, or a flat plane that follows the camera), its runways with
 // centre-line and threshold marks; aircraft and targets from their meshes; tracers and
-// bursts. Everything fades into the haze with distance, into the same colour the sky
-// has below the horizon, so the horizon is where the view ray is level whatever the
-// terrain's extent. Drawn relative to the camera (see camera.h).
+// bursts; the weather's cloud deck (cloud_deck.h) as two planes at its base and tops
+// whose cover is the deck's pattern, lit by the sun, greying the sky under an overcast
+// and fogging everything (visibility 150 m) inside a cloud. Everything fades into the
+// haze with distance, into the same colour the sky has below the horizon, so the
+// horizon is where the view ray is level whatever the terrain's extent. Drawn relative
+// to the camera (see camera.h).
 //
 // Needs a current GL context (GlWindow) for its whole life; one thread.
 #pragma once
@@ -19,6 +22,7 @@
 #include <vector>
 
 #include "client/station/camera.h"
+#include "client/station/cloud_deck.h"
 #include "shared/common/error.h"
 #include "shared/environment/terrain.h"
 #include "shared/geometry/mesh.h"
@@ -42,7 +46,8 @@ struct SceneLine {
 struct SceneFrame {
   Camera camera;
   math::Vec3 sun_ned = math::Vec3(0.5, 0.3, -0.8).normalized();  // towards the sun
-  double visibility_m = 25000.0;
+  double visibility_m = 25000.0;  // in clear air (less under an overcast and in cloud)
+  CloudDeck clouds;               // the session's weather (none: coverage 0)
   std::vector<SceneObject> objects;
   std::vector<SceneLine> lines;
 };
@@ -69,11 +74,11 @@ class SceneRenderer {
   };
   SceneRenderer() = default;
   std::expected<void, Error> Build(const environment::Terrain& terrain);
-  void DrawLit(const Buffer& b, const Eigen::Matrix4f& view_projection, const math::Vec3& camera_ned,
-               const math::Vec3& origin_ned, const math::Quat& rotation, const Eigen::Vector3f& tint,
-               const SceneFrame& frame, bool indexed);
+  void DrawLit(const Buffer& b, const Eigen::Matrix4f& view_projection,
+               const math::Vec3& camera_ned, const math::Vec3& origin_ned,
+               const math::Quat& rotation, const Eigen::Vector3f& tint, bool indexed);
 
-  GLuint sky_program_ = 0, lit_program_ = 0, line_program_ = 0;
+  GLuint sky_program_ = 0, lit_program_ = 0, line_program_ = 0, cloud_program_ = 0;
   GLuint empty_vao_ = 0;
   Buffer terrain_;
   bool flat_ = true;

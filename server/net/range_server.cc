@@ -79,6 +79,28 @@ std::expected<range::SessionWeather, Error> WeatherOf(const v1::Weather& weather
   if (!v1::Turbulence_IsValid(weather.turbulence()))
     return bad("turbulence", std::to_string(weather.turbulence()) +
                                  " is not a Turbulence value (TURBULENCE_NONE, _LIGHT, _MODERATE or _SEVERE)");
+  const std::uint32_t oktas = weather.cloud_coverage_oktas();
+  if (oktas > 8)
+    return bad("cloud_coverage_oktas",
+               std::to_string(oktas) +
+                   " oktas is outside 0..8 (eighths of the sky: 0 clear, FEW 1-2, SCT 3-4, "
+                   "BKN 5-7, OVC 8)");
+  const double base = weather.cloud_base_m(), tops = weather.cloud_tops_m();
+  if (!std::isfinite(base))
+    return bad("cloud_base_m", "is " + WeatherNumber(base) + ", not a finite height (m)");
+  if (!std::isfinite(tops))
+    return bad("cloud_tops_m", "is " + WeatherNumber(tops) + ", not a finite height (m)");
+  if (oktas > 0 && (base < environment::kMinCloudBaseM || base > environment::kMaxCloudBaseM))
+    return bad("cloud_base_m",
+               WeatherNumber(base) + " m is outside " + WeatherNumber(environment::kMinCloudBaseM) +
+                   ".." + WeatherNumber(environment::kMaxCloudBaseM) + " m above mean sea level");
+  if (oktas > 0 &&
+      (tops < base + environment::kMinCloudThicknessM || tops > environment::kMaxCloudTopsM))
+    return bad("cloud_tops_m", WeatherNumber(tops) + " m is outside the base + " +
+                                   WeatherNumber(environment::kMinCloudThicknessM) + " m (" +
+                                   WeatherNumber(base + environment::kMinCloudThicknessM) + ").." +
+                                   WeatherNumber(environment::kMaxCloudTopsM) +
+                                   " m above mean sea level");
   auto wind = environment::WindModel::Make(WeatherFromProto(weather));
   if (!wind) return std::unexpected(wind.error().WithContext(where));
   return range::SessionWeather{std::move(*wind), weather.seed() != 0 ? weather.seed() : NewWeatherSeed()};

@@ -1,5 +1,6 @@
 #include "server/net/session_messages.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "shared/math/units.h"
@@ -68,6 +69,11 @@ environment::WeatherConfig WeatherFromProto(const v1::Weather& w) {
     case v1::TURBULENCE_SEVERE: config.turbulence = environment::TurbulenceSeverity::kSevere; break;
     default: config.turbulence = environment::TurbulenceSeverity::kNone; break;
   }
+  // Oktas beyond int's range stay out of 0..8 (refused), never wrap into it.
+  config.clouds.coverage_oktas =
+      static_cast<int>(std::min<std::uint32_t>(w.cloud_coverage_oktas(), 1000u));
+  config.clouds.base_m = w.cloud_base_m();
+  config.clouds.tops_m = w.cloud_tops_m();
   return config;
 }
 
@@ -77,6 +83,11 @@ void DescribeWeather(const range::SessionWeather& weather, v1::Weather& out) {
   out.set_wind_from_deg(units::RadToDeg(w.wind_from_rad));
   out.set_turbulence(ToProto(w.turbulence));
   out.set_seed(weather.seed);
+  if (w.clouds.coverage_oktas > 0) {
+    out.set_cloud_coverage_oktas(static_cast<std::uint32_t>(w.clouds.coverage_oktas));
+    out.set_cloud_base_m(w.clouds.base_m);
+    out.set_cloud_tops_m(w.clouds.tops_m);
+  }
 }
 
 void DescribeAircraft(const range::Aircraft& a, std::uint32_t max_health, v1::EntityInfo& e) {
@@ -159,6 +170,9 @@ EventMessages EncodeEvents(const range::RangeSession& session, const std::vector
     if (e.type == range::EventType::kJoined)
       if (const range::Aircraft* a = session.GetWorld().Find(e.entity))
         DescribeAircraft(*a, range::kDefaultAircraftHealth, *encoded->mutable_entity_info());
+    // The new weather itself, so that stations follow it (their clouds) without parsing text.
+    if (e.type == range::EventType::kWeather)
+      DescribeWeather(session.GetWorld().Weather(), *encoded->mutable_weather());
   }
   return out;
 }

@@ -279,9 +279,17 @@ void World::SetWeather(SessionWeather weather) {
   config_.weather = std::move(weather);
   for (Aircraft& a : aircraft_) a.turbulence = environment::MakeTurbulenceState(config_.weather.seed, a.id);
   const environment::WeatherConfig& w = config_.weather.wind.Config();
-  char text[160];
-  std::snprintf(text, sizeof text, "weather: wind from %03.0f deg at %.1f m/s, turbulence %s, seed %llu",
-                w.wind_from_rad * 180.0 / 3.14159265358979323846, w.wind_speed_mps, environment::ToString(w.turbulence),
+  // The cloud layer only when there is one, as a METAR puts it ("BKN 6/8").
+  char clouds[96] = "";
+  if (w.clouds.coverage_oktas > 0)
+    std::snprintf(clouds, sizeof clouds, ", clouds %s %d/8 base %.0f m tops %.0f m",
+                  environment::CloudCoverName(w.clouds.coverage_oktas), w.clouds.coverage_oktas,
+                  w.clouds.base_m, w.clouds.tops_m);
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "weather: wind from %03.0f deg at %.1f m/s, turbulence %s%s, seed %llu",
+                w.wind_from_rad * 180.0 / 3.14159265358979323846, w.wind_speed_mps,
+                environment::ToString(w.turbulence), clouds,
                 static_cast<unsigned long long>(config_.weather.seed));
   AddEvent(EventType::kWeather, 0, text);
 }

@@ -214,6 +214,15 @@ std::expected<TurbulenceSeverity, Error> ParseTurbulenceSeverity(std::string_vie
       Error{"turbulence '" + std::string(name) + "' is not one of none, light, moderate, severe"});
 }
 
+const char* CloudCoverName(int oktas) {
+  if (oktas == 0) return "SKC";
+  if (oktas >= 1 && oktas <= 2) return "FEW";
+  if (oktas >= 3 && oktas <= 4) return "SCT";
+  if (oktas >= 5 && oktas <= 7) return "BKN";
+  if (oktas == 8) return "OVC";
+  return "?";
+}
+
 WindModel WindModel::Calm() {
   auto calm = Make(WeatherConfig{});
   return *calm;  // the default config is valid
@@ -241,6 +250,26 @@ std::expected<WindModel, Error> WindModel::Make(const WeatherConfig& c) {
   if (c.reference_height_m < 10.0 * c.roughness_length_m)
     return bad("reference_height_m", c.reference_height_m,
                "is below 10 roughness lengths (" + Number(10.0 * c.roughness_length_m) + " m)");
+  const CloudLayer& cl = c.clouds;
+  if (cl.coverage_oktas < 0 || cl.coverage_oktas > 8)
+    return std::unexpected(
+        Error{"weather: clouds.coverage_oktas " + std::to_string(cl.coverage_oktas) +
+              " is outside 0..8 oktas (eighths of the sky: FEW 1-2, SCT 3-4, BKN 5-7, OVC 8)"});
+  if (!std::isfinite(cl.base_m))
+    return bad("clouds.base_m", cl.base_m, "is not a finite height (m)");
+  if (!std::isfinite(cl.tops_m))
+    return bad("clouds.tops_m", cl.tops_m, "is not a finite height (m)");
+  if (cl.coverage_oktas > 0) {
+    if (cl.base_m < kMinCloudBaseM || cl.base_m > kMaxCloudBaseM)
+      return bad("clouds.base_m", cl.base_m,
+                 "is outside " + Number(kMinCloudBaseM) + ".." + Number(kMaxCloudBaseM) +
+                     " m above mean sea level");
+    if (cl.tops_m < cl.base_m + kMinCloudThicknessM || cl.tops_m > kMaxCloudTopsM)
+      return bad("clouds.tops_m", cl.tops_m,
+                 "is outside base + " + Number(kMinCloudThicknessM) + " m (" +
+                     Number(cl.base_m + kMinCloudThicknessM) + ").." + Number(kMaxCloudTopsM) +
+                     " m above mean sea level");
+  }
   double w20_kt = 0.0;
   const double(*figure7)[12] = nullptr;
   switch (c.turbulence) {

@@ -45,12 +45,35 @@ std::expected<TurbulenceSeverity, Error> ParseTurbulenceSeverity(std::string_vie
 //    classification as WMO No. 8 gives it); MIL-F-8785C uses 0.15 ft for terminal flight
 //    phases (Category C) and 2.0 ft otherwise.
 //  * turbulence: one of the four enumerators.
+//  * clouds: see CloudLayer.
+//
+// One cloud layer, as a METAR reports a layer: how much of the sky it covers in oktas
+// (eighths: 0 clear, FEW 1-2, SCT 3-4, BKN 5-7, OVC 8), its base and its tops. The
+// limits (checked by WindModel::Make, and only when coverage_oktas > 0; a clear sky's
+// base and tops are ignored, but must be finite) and why:
+//  * coverage_oktas: 0..8, a METAR's eighths (9, "sky obscured", is a fog: not a layer).
+//  * base_m: -500..18,000 m above mean sea level: the Dead Sea shore is at -430 m, and
+//    no cloud a range trains under has its base above the tropical cirrus's 18 km.
+//  * tops_m: at least kMinCloudThicknessM above the base and at most 20,000 m (the
+//    tropopause's highest; a thinner layer is a haze line, not a layer to fly through).
+// A base at or below the ground is a fog on it.
+struct CloudLayer {
+  int coverage_oktas = 0;  // 0 (clear) .. 8 (overcast)
+  double base_m = 1500.0;  // above mean sea level
+  double tops_m = 2500.0;  // above mean sea level
+};
+inline constexpr double kMinCloudThicknessM = 30.0;
+inline constexpr double kMinCloudBaseM = -500.0, kMaxCloudBaseM = 18000.0, kMaxCloudTopsM = 20000.0;
+// METAR's word for a coverage: "SKC" (0), "FEW", "SCT", "BKN", "OVC"; "?" out of 0..8.
+const char* CloudCoverName(int coverage_oktas);
+
 struct WeatherConfig {
   double wind_speed_mps = 0.0;       // steady wind at reference_height_m above the terrain
   double wind_from_rad = 0.0;        // true direction the wind blows from (0 north, pi/2 east)
   double reference_height_m = 10.0;  // 10 m: the surface wind a METAR reports (MIL-F-8785C: 20 ft)
   double roughness_length_m = 0.04572;  // z0: MIL-F-8785C's 0.15 ft (Category C: take-off, landing)
   TurbulenceSeverity turbulence = TurbulenceSeverity::kNone;
+  CloudLayer clouds;  // not part of the wind: carried with it, drawn by the stations
 };
 
 inline constexpr double kMaxWindSpeedMps = 100.0 * 1852.0 / 3600.0;  // 100 kt

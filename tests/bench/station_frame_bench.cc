@@ -1,10 +1,11 @@
 // Speed of the station's frame: the out-the-window scene at 1280x720 in SDL's offscreen
 // context (llvmpipe here: no GPU), with N aircraft around the viewer and M tracers in
-// flight, plus the F-16 HUD; glFinish ends each frame so that the renderer's work, not
+// flight, plus the F-16 HUD, under a clear sky or a cloud deck of K oktas 1 km above
+// (base 2500 m, tops 3500 m; the viewer at 1500 m); glFinish ends each frame so that the renderer's work, not
 // only its command submission, is timed. Run on demand (docs/PERFORMANCE.md), each
 // configuration in its own process (in one process a configuration measured after
 // another ran up to three times slower: llvmpipe keeps state from the first):
-//   for f in /0/0/ /50/0/ /50/2000/ /200/2000/; do
+//   for f in /0/0/0/ /0/0/5/ /0/0/8/ /50/0/0/ /50/2000/0/ /200/2000/0/; do
 //     build/release/bin/sortie_station_bench --benchmark_filter=$f; done
 #include <benchmark/benchmark.h>
 
@@ -58,6 +59,7 @@ Context& Gl() {
 void BM_StationFrame(benchmark::State& bench) {
   Context& c = Gl();
   const int aircraft = static_cast<int>(bench.range(0)), tracers = static_cast<int>(bench.range(1));
+  const int oktas = static_cast<int>(bench.range(2));
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   ViewTarget own;
@@ -66,6 +68,7 @@ void BM_StationFrame(benchmark::State& bench) {
   own.velocity_ned_mps = own.q_ned_from_body * math::Vec3(200.0, 0.0, 0.0);
   SceneFrame frame;
   frame.camera = MakeCamera(View::kCockpit, own, ViewOptions{}, 60.0 * 3.14159265 / 180.0);
+  frame.clouds = {oktas, 2500.0, 3500.0};
   // Aircraft ahead within 3 km (most in view), the tracers in streams ahead of them.
   for (int i = 0; i < aircraft; ++i)
     frame.objects.push_back({i % 2 ? "f16" : "c172", own.position_ned_m + math::Vec3(1500 + 1500 * unit(rng), 1500 * unit(rng), 300 * unit(rng)),
@@ -93,7 +96,8 @@ void BM_StationFrame(benchmark::State& bench) {
   for (auto _ : bench) draw_frame();
   bench.counters["fps"] = benchmark::Counter(static_cast<double>(bench.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_StationFrame)->Args({0, 0})->Args({50, 0})->Args({50, 2000})->Args({200, 2000})->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_StationFrame)->Args({0, 0, 0})->Args({0, 0, 5})->Args({0, 0, 8})->Args({50, 0, 0})->Args({50, 0, 8})
+    ->Args({50, 2000, 0})->Args({200, 2000, 0})->Unit(benchmark::kMillisecond)
     ->UseRealTime()->MinTime(2.0);
 
 }  // namespace

@@ -1,5 +1,8 @@
 #include "shared/environment/dem/range_config_file.h"
 
+#include <algorithm>
+#include <cstdint>
+
 #include "shared/common/toml_fields.h"
 #include "shared/math/units.h"
 
@@ -113,26 +116,33 @@ std::expected<void, Error> ReadRangeTable(const toml::table& range, const std::s
     if (!weather)
       return std::unexpected(
           Error{Where(file, *weather_node) + ": 'weather' must be a [range.weather] table"});
-    if (auto r = CheckKeys(*weather, file, "[range.weather]",
-                           {"wind_speed_kts", "wind_from_deg", "wind_reference_height_m",
-                            "roughness_length_m", "turbulence"});
+    if (auto r = CheckKeys(
+            *weather, file, "[range.weather]",
+            {"wind_speed_kts", "wind_from_deg", "wind_reference_height_m", "roughness_length_m",
+             "turbulence", "cloud_coverage_oktas", "cloud_base_m", "cloud_tops_m"});
         !r)
       return r;
     WeatherConfig& w = out.weather;
     double speed_kts = w.wind_speed_mps / units::kMetresPerSecondPerKnot;
     double from_deg = units::RadToDeg(w.wind_from_rad);
     std::string turbulence = ToString(w.turbulence);
+    std::int64_t oktas = w.clouds.coverage_oktas;
     for (auto r : {check(Read(*weather, file, "wind_speed_kts", speed_kts)),
                    check(Read(*weather, file, "wind_from_deg", from_deg)),
                    check(Read(*weather, file, "wind_reference_height_m", w.reference_height_m)),
                    check(Read(*weather, file, "roughness_length_m", w.roughness_length_m)),
-                   check(Read(*weather, file, "turbulence", turbulence))})
+                   check(Read(*weather, file, "turbulence", turbulence)),
+                   check(Read(*weather, file, "cloud_coverage_oktas", oktas)),
+                   check(Read(*weather, file, "cloud_base_m", w.clouds.base_m)),
+                   check(Read(*weather, file, "cloud_tops_m", w.clouds.tops_m))})
       if (!r) return r;
     w.wind_speed_mps = speed_kts * units::kMetresPerSecondPerKnot;
     w.wind_from_rad = units::DegToRad(from_deg);
     const auto severity = ParseTurbulenceSeverity(turbulence);
     if (!severity) return std::unexpected(severity.error().WithContext(Where(file, *weather_node)));
     w.turbulence = *severity;
+    // Beyond int's range stays out of 0..8 (refused below), never wraps into it.
+    w.clouds.coverage_oktas = static_cast<int>(std::min<std::int64_t>(oktas, 1000));
     // Checked now, at start-up, with the file named; the limits are WindModel's.
     if (auto model = WindModel::Make(w); !model)
       return std::unexpected(

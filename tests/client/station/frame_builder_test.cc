@@ -2,7 +2,8 @@
 // behind it and its instruments; a drone target ahead gets the gunsight's pipper, at
 // the target's range and where the sight solution puts the burst; a target behind gets
 // none; a C172 shows the six-pack and a piston engine, and the stall horn past its
-// warning angle.
+// warning angle; the session's cloud layer, from the Joined and then from a WEATHER
+// event.
 #include "client/station/frame_builder.h"
 
 #include <gtest/gtest.h>
@@ -131,6 +132,38 @@ TEST(FrameBuilder, ALightAircraftHasItsSixPackItsEngineAndItsHorn) {
   }
   EXPECT_TRUE(frame.sound.stall_horn) << "alpha " << frame.hud.flight.alpha_rad;
   EXPECT_GT(frame.hud.flight.alpha_rad, vehicle::C172Vehicle::kInfo.stall_warning_alpha_rad);
+}
+
+TEST(FrameBuilder, TheCloudsAreTheSessionsWeatherAndFollowItsChanges) {
+  range::World world(TestAssets(), TestWorldConfig(), TestSpawn());
+  link::WorldView view(TestAssets().Vehicles());
+  v1::Joined joined = Observer(world);
+  v1::Weather& w = *joined.mutable_session()->mutable_weather();
+  w.set_cloud_coverage_oktas(6);
+  w.set_cloud_base_m(900.0);
+  w.set_cloud_tops_m(1800.0);
+  view.OnJoined(joined, 0.0);
+  view.Poll(0.0);
+  FrameBuilder builder(TestAssets().Vehicles());
+  const CloudDeck joined_deck = builder.Build(view, FrameChoice{}).scene.clouds;
+  EXPECT_EQ(joined_deck.coverage_oktas, 6);
+  EXPECT_EQ(joined_deck.base_m, 900.0);
+  EXPECT_EQ(joined_deck.tops_m, 1800.0);
+  // The instructor closes it to an overcast: the WEATHER event carries the new weather.
+  v1::EventBatch batch;
+  v1::Event& e = *batch.add_events();
+  e.set_tick(10);
+  e.set_type(v1::EVENT_TYPE_WEATHER);
+  e.set_text("weather: ...");
+  e.mutable_weather()->set_cloud_coverage_oktas(8);
+  e.mutable_weather()->set_cloud_base_m(400.0);
+  e.mutable_weather()->set_cloud_tops_m(1400.0);
+  view.OnEvents(batch);
+  view.Poll(0.1);
+  const CloudDeck changed = builder.Build(view, FrameChoice{}).scene.clouds;
+  EXPECT_EQ(changed.coverage_oktas, 8);
+  EXPECT_EQ(changed.base_m, 400.0);
+  EXPECT_EQ(changed.tops_m, 1400.0);
 }
 
 }  // namespace

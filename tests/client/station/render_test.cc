@@ -2,27 +2,29 @@
 // offscreen driver on Mesa): the horizon lies where roll and pitch put it, within two
 // pixels; the chase view has the aircraft at the centre; the HUD's airspeed digits
 // change with the airspeed and nothing else in the picture does; dusk is darker than
-// noon. And the sun's position against the solstice and equinox geometry.
+// noon; the weather's cloud deck is grey overhead under an overcast, white below from
+// above its tops, a fog inside, and covers more of the sky with more oktas. And the
+// sun's position against the solstice and equinox geometry.
 #include <gtest/gtest.h>
+#include <imgui.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <numbers>
 
-#include <imgui.h>
-
 #include "client/station/camera.h"
+#include "client/station/cloud_deck.h"
 #include "client/station/gl_window.h"
 #include "client/station/hud.h"
 #include "client/station/overlay.h"
 #include "client/station/scene_renderer.h"
 #include "client/station/sun_position.h"
 #include "client/station/tracers.h"
-#include "shared/vehicle/registry.h"
 #include "shared/geometry/target_meshes.h"
 #include "shared/math/rotation.h"
 #include "shared/math/units.h"
+#include "shared/vehicle/registry.h"
 
 namespace sortie::station {
 namespace {
@@ -215,6 +217,105 @@ TEST_F(RenderTest, ATracerAppearsAfterARoundIsFired) {
   impact.type = wire::EventType::kRoundImpact;
   tracers.OnEvents({impact}, 1020.0);
   EXPECT_EQ(tracers.Count(), 0u);
+}
+
+// A camera at `altitude_m` looking at `pitch` (up positive) with a cloud deck.
+SceneFrame Looking(double altitude_m, double pitch, int oktas, double base_m = 1500.0,
+                   double tops_m = 2500.0) {
+  ViewTarget t;
+  t.position_ned_m = math::Vec3(0.0, 0.0, -altitude_m);
+  t.q_ned_from_body = math::QuatFromEuler({0.0, pitch, 0.0});
+  SceneFrame f;
+  f.camera = MakeCamera(View::kCockpit, t, ViewOptions{}, 60.0 * kDeg);
+  f.sun_ned = math::Vec3(-0.5, 0.3, -0.8).normalized();
+  f.clouds = {oktas, base_m, tops_m};
+  return f;
+}
+
+// The share of pixels that are cloud: grey to white, not blue, not green or brown.
+double CloudShare(const std::vector<std::uint8_t>& p) {
+  int n = 0;
+  for (std::size_t i = 0; i < p.size(); i += 4) {
+    const int r = p[i], g = p[i + 1], b = p[i + 2];
+    n += std::abs(r - g) < 14 && b - r < 22 && b - r > -8 && r > 110;
+  }
+  return static_cast<double>(n) / (p.size() / 4);
+}
+
+TEST_F(RenderTest, AnOvercastHidesTheSkyFromBelowAndTheGroundFromAbove) {
+  // Under the base, looking 60 degrees up: clear sky is blue, an overcast is grey.
+  const auto clear = Render(Looking(800.0, 60.0 * kDeg, 0));
+  const auto overcast = Render(Looking(800.0, 60.0 * kDeg, 8));
+  KeepPicture("clouds-below-ovc", overcast);
+  const std::uint8_t* sky = Pixel(clear, kWidth / 2, kHeight / 2);
+  const std::uint8_t* cloud = Pixel(overcast, kWidth / 2, kHeight / 2);
+  EXPECT_TRUE(IsSky(sky)) << int(sky[0]) << " " << int(sky[1]) << " " << int(sky[2]);
+  EXPECT_FALSE(IsSky(cloud)) << int(cloud[0]) << " " << int(cloud[1]) << " " << int(cloud[2]);
+  EXPECT_LT(CloudShare(clear), 0.01);
+  EXPECT_GT(CloudShare(overcast), 0.95);
+  // Above the tops, looking 45 degrees down: an overcast's white tops, not the ground.
+  const auto ground = Render(Looking(3500.0, -45.0 * kDeg, 0));
+  const auto tops = Render(Looking(3500.0, -45.0 * kDeg, 8));
+  KeepPicture("clouds-above-ovc", tops);
+  EXPECT_LT(CloudShare(ground), 0.01);
+  EXPECT_GT(CloudShare(tops), 0.95);
+  const std::uint8_t* top = Pixel(tops, kWidth / 2, kHeight / 2);
+  EXPECT_GT(top[0] + top[1] + top[2], 3 * 180) << "lit by the sun";
+  EXPECT_GT(top[0] + top[1] + top[2], cloud[0] + cloud[1] + cloud[2] + 60)
+      << "brighter than the underside";
+}
+
+TEST_F(RenderTest, InsideACloudIsFog) {
+  // Level in the middle of an overcast layer: the whole picture is one grey-white, the
+  // horizon gone (the top and bottom rows alike).
+  const auto fog = Render(Looking(2000.0, 0.0, 8));
+  KeepPicture("clouds-inside", fog);
+  EXPECT_GT(CloudShare(fog), 0.99);
+  const std::uint8_t *top = Pixel(fog, kWidth / 2, 5),
+                     *bottom = Pixel(fog, kWidth / 2, kHeight - 5);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(top[c], bottom[c], 4) << "channel " << c;
+  // The same place with a clear sky has its horizon.
+  const auto clear = Render(Looking(2000.0, 0.0, 0));
+  EXPECT_TRUE(IsSky(Pixel(clear, kWidth / 2, 5)));
+  EXPECT_FALSE(IsSky(Pixel(clear, kWidth / 2, kHeight - 5)));
+}
+
+TEST_F(RenderTest, MoreOktasCoverMoreOfTheSky) {
+  // Looking straight up from under the base: the cloud's share grows with the coverage,
+  // near n/8 (the pattern's quantiles) over four places a few kilometres apart (one
+  // view sees about 6 by 2 km of the deck 1800 m up, a few of its cells).
+  double last = -1.0;
+  for (const int oktas : {0, 3, 6, 8}) {
+    double share = 0.0;
+    for (int place = 0; place < 4; ++place) {
+      SceneFrame f = Looking(200.0, 89.0 * kDeg, oktas, 2000.0, 3000.0);
+      f.camera.position_ned_m += math::Vec3(7300.0 * place, -4100.0 * place, 0.0);
+      const auto p = Render(f);
+      if (place == 0) KeepPicture("clouds-up-" + std::to_string(oktas), p);
+      share += CloudShare(p) / 4.0;
+    }
+    EXPECT_GT(share, last) << oktas << " oktas";
+    EXPECT_NEAR(share, oktas / 8.0, 0.2) << oktas << " oktas";
+    last = share;
+  }
+}
+
+TEST(CloudDeck, TheCameraIsInCloudWhereTheDeckIsDrawn) {
+  const CloudDeck ovc{8, 1000.0, 2000.0};
+  EXPECT_EQ(InCloud(ovc, math::Vec3(0.0, 0.0, -900.0)), 0.0);
+  EXPECT_EQ(InCloud(ovc, math::Vec3(0.0, 0.0, -1500.0)), 1.0);
+  EXPECT_EQ(InCloud(ovc, math::Vec3(0.0, 0.0, -2100.0)), 0.0);
+  EXPECT_GT(InCloud(ovc, math::Vec3(0.0, 0.0, -1010.0)), 0.0) << "faded in over the lowest 40 m";
+  EXPECT_LT(InCloud(ovc, math::Vec3(0.0, 0.0, -1010.0)), 0.5);
+  // Scattered: the share of the range in cloud is near 3/8 (the pattern's quantile).
+  const CloudDeck sct{3, 1000.0, 2000.0};
+  double sum = 0.0;
+  int n = 0;
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 200; ++j, ++n)
+      sum += InCloud(sct, math::Vec3(i * 173.0 - 17000.0, j * 191.0 + 3000.0, -1500.0));
+  EXPECT_NEAR(sum / n, 3.0 / 8.0, 0.06);
+  EXPECT_EQ(InCloud(CloudDeck{0, 1000.0, 2000.0}, math::Vec3(0.0, 0.0, -1500.0)), 0.0);
 }
 
 TEST(SunPosition, FollowsTheSolsticesAndEquinoxes) {

@@ -106,7 +106,10 @@ TEST(ServerConfig, RangeTerrainRunwaysAndWeather) {
                          "wind_speed_kts = 12\n"
                          "wind_from_deg = 270\n"
                          "wind_reference_height_m = 6.1\n"
-                         "turbulence = \"moderate\"\n";
+                         "turbulence = \"moderate\"\n"
+                         "cloud_coverage_oktas = 6\n"
+                         "cloud_base_m = 1200\n"
+                         "cloud_tops_m = 2400.5\n";
   const auto config = Parse({"--config", file.string()});
   ASSERT_TRUE(config.has_value()) << config.error().message;
   const environment::RangeTerrainConfig& t = config->range.terrain;
@@ -131,6 +134,9 @@ TEST(ServerConfig, RangeTerrainRunwaysAndWeather) {
   EXPECT_NEAR(w.wind_from_rad, 1.5 * std::numbers::pi, 1e-12);
   EXPECT_EQ(w.reference_height_m, 6.1);
   EXPECT_EQ(w.turbulence, environment::TurbulenceSeverity::kModerate);
+  EXPECT_EQ(w.clouds.coverage_oktas, 6);
+  EXPECT_EQ(w.clouds.base_m, 1200.0);
+  EXPECT_EQ(w.clouds.tops_m, 2400.5);
   EXPECT_TRUE(environment::WindModel::Make(w).has_value());
 }
 
@@ -159,6 +165,16 @@ TEST(ServerConfig, RangeErrorsNameTheLineAndKey) {
   EXPECT_THAT(error("gale.toml", "[range.weather]\nwind_speed_kts = 500\n"),
               HasSubstr("gale.toml:1: [range.weather]: weather: wind_speed_mps 257.2"));
   EXPECT_THAT(error("nan.toml", "[range.weather]\nwind_from_deg = nan\n"), HasSubstr("wind_from_rad"));
+  EXPECT_THAT(
+      error("oktas.toml", "[range.weather]\ncloud_coverage_oktas = 9\n"),
+      HasSubstr("oktas.toml:1: [range.weather]: weather: clouds.coverage_oktas 9 is outside 0..8"));
+  EXPECT_THAT(
+      error(
+          "tops.toml",
+          "[range.weather]\ncloud_coverage_oktas = 8\ncloud_base_m = 3000\ncloud_tops_m = 2000\n"),
+      HasSubstr("tops.toml:1: [range.weather]: weather: clouds.tops_m 2000"));
+  EXPECT_THAT(error("okneg.toml", "[range.weather]\ncloud_coverage_oktas = -2\n"),
+              HasSubstr("key 'cloud_coverage_oktas' has the wrong type"));
   EXPECT_THAT(error("wkey.toml", "[range.weather]\ngusts = true\n"), HasSubstr("unknown key 'gusts' in [range.weather]"));
 }
 

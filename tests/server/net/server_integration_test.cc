@@ -908,10 +908,29 @@ TEST_F(ServerTest, BadWeatherIsRefusedNamingTheFieldWhileOthersFlyOnAndGoodWeath
           "nan");
   refused(create_with(WeatherMessage(kt500, 250, v1::TURBULENCE_MODERATE, 1)),
           "CreateSession.weather.wind_speed_mps", "(500 kt)");
+  const auto clouds = [&](std::uint32_t oktas, double base_m, double tops_m) {
+    v1::Weather w = WeatherMessage(5, 250, v1::TURBULENCE_NONE, 1);
+    w.set_cloud_coverage_oktas(oktas);
+    w.set_cloud_base_m(base_m);
+    w.set_cloud_tops_m(tops_m);
+    return w;
+  };
+  refused(set_weather(clouds(9, 1000, 2000)), "SetWeather.cloud_coverage_oktas",
+          "9 oktas is outside 0..8");
+  refused(set_weather(clouds(8, nan, 2000)), "SetWeather.cloud_base_m", "nan");
+  refused(set_weather(clouds(8, 30000, 31000)), "SetWeather.cloud_base_m", "30000 m");
+  refused(set_weather(clouds(8, 1000, 1010)), "SetWeather.cloud_tops_m",
+          "1010 m is outside the base + 30 m (1030)");
+  refused(create_with(clouds(3, 1000, 500)), "CreateSession.weather.cloud_tops_m", "500 m");
 
   // A good one is acknowledged and every member is told.
-  const v1::ServerMessage ack =
-      instructor_->Request(set_weather(WeatherMessage(15.0 * 1852.0 / 3600.0, 250, v1::TURBULENCE_MODERATE, 4242)));
+  const v1::ServerMessage ack = instructor_->Request(set_weather([&] {
+    v1::Weather w = WeatherMessage(15.0 * 1852.0 / 3600.0, 250, v1::TURBULENCE_MODERATE, 4242);
+    w.set_cloud_coverage_oktas(6);
+    w.set_cloud_base_m(1200);
+    w.set_cloud_tops_m(2500);
+    return w;
+  }()));
   ASSERT_TRUE(ack.has_ack()) << ack.DebugString();
   std::optional<v1::Event> announced;
   for (int i = 0; i < 500 && !announced; ++i) {
@@ -921,7 +940,16 @@ TEST_F(ServerTest, BadWeatherIsRefusedNamingTheFieldWhileOthersFlyOnAndGoodWeath
       if (e.type() == v1::EVENT_TYPE_WEATHER) announced = e;
   }
   ASSERT_TRUE(announced.has_value());
-  EXPECT_EQ(announced->text(), "weather: wind from 250 deg at 7.7 m/s, turbulence moderate, seed 4242");
+  EXPECT_EQ(announced->text(),
+            "weather: wind from 250 deg at 7.7 m/s, turbulence moderate, clouds BKN 6/8 base 1200 "
+            "m tops 2500 m, "
+            "seed 4242");
+  // The event carries the weather itself, for the stations' clouds.
+  ASSERT_TRUE(announced->has_weather());
+  EXPECT_EQ(announced->weather().cloud_coverage_oktas(), 6u);
+  EXPECT_EQ(announced->weather().cloud_base_m(), 1200.0);
+  EXPECT_EQ(announced->weather().cloud_tops_m(), 2500.0);
+  EXPECT_EQ(announced->weather().seed(), 4242u);
   EXPECT_GE(announced->tick(), ack.ack().tick());
   still_served();
   // The session flies on in its new weather: the healthy aircraft is still there.

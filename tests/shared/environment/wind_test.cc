@@ -407,6 +407,36 @@ TEST(Wind, BadWeatherIsRejectedByName) {
   c = WeatherConfig{};
   c.turbulence = static_cast<TurbulenceSeverity>(7);
   EXPECT_THAT(error(c), HasSubstr("turbulence severity 7"));
+  // The cloud layer: oktas 0..8, a base and tops in range and in order; a clear sky's
+  // heights are not checked but must be numbers.
+  c = WeatherConfig{};
+  c.clouds = {8, 1200.0, 2000.0};
+  EXPECT_EQ(error(c), "accepted");
+  c.clouds = {9, 1200.0, 2000.0};
+  EXPECT_THAT(error(c), HasSubstr("clouds.coverage_oktas 9 is outside 0..8"));
+  c.clouds = {-1, 1200.0, 2000.0};
+  EXPECT_THAT(error(c), HasSubstr("clouds.coverage_oktas -1"));
+  c.clouds = {5, kNaN, 2000.0};
+  EXPECT_THAT(error(c), HasSubstr("clouds.base_m"));
+  c.clouds = {5, 25000.0, 26000.0};
+  EXPECT_THAT(error(c), HasSubstr("clouds.base_m 25000"));
+  c.clouds = {5, -900.0, 2000.0};
+  EXPECT_THAT(error(c), HasSubstr("clouds.base_m -900"));
+  c.clouds = {5, 1200.0, 1210.0};
+  EXPECT_THAT(error(c), HasSubstr("clouds.tops_m 1210"));  // thinner than 30 m
+  c.clouds = {5, 1200.0, 900.0};
+  EXPECT_THAT(error(c), HasSubstr("clouds.tops_m 900"));  // below the base
+  c.clouds = {5, 1200.0, 21000.0};
+  EXPECT_THAT(error(c), HasSubstr("clouds.tops_m 21000"));
+  c.clouds = {0, 0.0, 0.0};
+  EXPECT_EQ(error(c), "accepted");  // clear: the heights do not matter
+  c.clouds = {0, kNaN, 0.0};
+  EXPECT_THAT(error(c), HasSubstr("clouds.base_m"));
+  EXPECT_STREQ(CloudCoverName(0), "SKC");
+  EXPECT_STREQ(CloudCoverName(2), "FEW");
+  EXPECT_STREQ(CloudCoverName(3), "SCT");
+  EXPECT_STREQ(CloudCoverName(7), "BKN");
+  EXPECT_STREQ(CloudCoverName(8), "OVC");
   EXPECT_THAT(ParseTurbulenceSeverity("strong").error().message, HasSubstr("'strong'"));
   EXPECT_EQ(ParseTurbulenceSeverity("severe").value(), TurbulenceSeverity::kSevere);
   EXPECT_EQ(ParseTurbulenceSeverity("none").value(), TurbulenceSeverity::kNone);

@@ -2,6 +2,18 @@
 # terrain and meshes, tracers, HUD and instruments, the sun's position) and its sound, a
 # library so that the render tests draw known states into the same offscreen context as
 # the program.
+# The aircraft's display meshes (the body and the moving surfaces) and their hinge
+# tables, generated beside the target meshes (shared/geometry/meshes/generate.py).
+sortie_embed_files(sortie_display_meshes
+  NAMESPACE sortie::station
+  FUNCTION EmbeddedDisplayMeshFiles
+  HEADER client/station/display_mesh_files.h
+  FILES
+    ${PROJECT_SOURCE_DIR}/shared/geometry/meshes/f16_display.obj
+    ${PROJECT_SOURCE_DIR}/shared/geometry/meshes/f16_display.hinges
+    ${PROJECT_SOURCE_DIR}/shared/geometry/meshes/c172_display.obj
+    ${PROJECT_SOURCE_DIR}/shared/geometry/meshes/c172_display.hinges)
+
 add_library(sortie_station_view STATIC
   gl_window.cc
   camera.cc
@@ -11,9 +23,10 @@ add_library(sortie_station_view STATIC
   overlay.cc
   sound.cc
   tracers.cc
-  cloud_deck.cc)
+  cloud_deck.cc
+  display_model.cc)
 target_link_libraries(sortie_station_view PUBLIC sortie_core PkgConfig::SDL2 PkgConfig::epoxy PkgConfig::imgui
-                      PkgConfig::stb)
+                      PkgConfig::stb PRIVATE sortie_display_meshes)
 
 # The station's input devices (SDL joystick and controller, keyboard) and its axis shaping.
 add_library(sortie_station_input STATIC axis_shaping.cc station_input.cc)

@@ -1,13 +1,15 @@
 #include "client/station/frame_builder.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <span>
 
 #include "shared/atmosphere/us_standard_1976.h"
-#include "shared/weapons/gun_sight.h"
 #include "shared/vehicle/registry.h"
+#include "shared/weapons/gun_sight.h"
 
 namespace sortie::station {
 namespace {
@@ -34,6 +36,10 @@ CloudDeck DeckOf(const v1::Weather& w) {
 }  // namespace
 
 FrameBuilder::FrameBuilder(const vehicle::VehicleModels& models) {
+  // The shipped display models are part of the build: one that does not load is a
+  // build problem (station_render_test loads them), drawn as the one-piece mesh.
+  for (const std::string_view name : DisplayModelNames())
+    if (auto model = LoadDisplayModel(name)) display_.emplace(std::string(name), std::move(*model));
   // The rounds every armed type fires are the range's one round (the server checks it).
   vehicle::ForEachVehicle([&]<class V>() {
     if (ballistics_) return;
@@ -69,6 +75,16 @@ BuiltFrame FrameBuilder::Build(const link::WorldView& view, const FrameChoice& c
       o.color = o.color * (0.35f + 0.65f * health) + Eigen::Vector3f(0.25f, 0.05f, 0.0f) * (1.0f - health);
     }
     if (now->state == link::TrackState::kHeld) o.color *= 0.5f;  // stale: shown dimmed
+    // The moving surfaces, from the effectors as the type names them.
+    if (const auto display = display_.find(mesh); display != display_.end()) {
+      std::array<std::string_view, wire::kMaxEffectors> names{};
+      const std::size_t count = std::min<std::size_t>(
+          {names.size(), static_cast<std::size_t>(entity.info.effectors_size()),
+           now->sample.effector_count});
+      for (std::size_t i = 0; i < count; ++i) names[i] = entity.info.effectors(static_cast<int>(i));
+      PartAngles(display->second, std::span(names).first(count),
+                 std::span(now->sample.effectors).first(count), o.part_angles_rad);
+    }
     // The afterburner's plume above military power (the F-16 paper's 0.77), for jets.
     if (!target && now->sample.throttle > 0.77 && mesh == "f16") {
       const float lit = static_cast<float>((now->sample.throttle - 0.77) / 0.23);

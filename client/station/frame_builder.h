@@ -5,11 +5,13 @@
 // Render thread only.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 
 #include "client/link/world_view.h"
 #include "client/station/camera.h"
+#include "client/station/display_model.h"
 #include "client/station/hud.h"
 #include "client/station/scene_renderer.h"
 #include "client/station/sound.h"
@@ -46,6 +48,7 @@ class FrameBuilder {
   std::optional<weapons::Ballistics> ballistics_;
   std::optional<Tracers> tracers_;
   std::uint64_t hits_heard_ = 0;  // the subject's hits seen in events so far
+  std::map<std::string, DisplayModel, std::less<>> display_;  // by mesh name: the moving parts' hinges
 };
 
 }  // namespace sortie::station

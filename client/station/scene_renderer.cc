@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <initializer_list>
 
@@ -310,6 +311,8 @@ SceneRenderer::~SceneRenderer() {
   free(runways_);
   free(lines_);
   for (auto& [name, b] : meshes_) free(b);
+  for (auto& [name, parts] : moving_parts_)
+    for (MovingPart& p : parts) free(p.buffer);
   if (empty_vao_) glDeleteVertexArrays(1, &empty_vao_);
   for (GLuint p : {sky_program_, lit_program_, line_program_, cloud_program_})
     if (p) glDeleteProgram(p);
@@ -408,7 +411,9 @@ std::expected<void, Error> SceneRenderer::Build(const environment::Terrain& terr
   return {};
 }
 
-void SceneRenderer::AddMesh(const std::string& name, const geometry::TriangleMesh& mesh) {
+namespace {
+
+std::vector<Vertex> FlatShaded(const geometry::TriangleMesh& mesh) {
   std::vector<Vertex> vertices;
   vertices.reserve(mesh.Triangles().size() * 3);
   const Eigen::Vector3f white(1.0f, 1.0f, 1.0f);
@@ -418,6 +423,35 @@ void SceneRenderer::AddMesh(const std::string& name, const geometry::TriangleMes
     const math::Vec3& c = mesh.Vertices()[t.c];
     const math::Vec3 n = (b - a).cross(c - a).normalized();
     for (const math::Vec3* p : {&a, &b, &c}) vertices.push_back(MakeVertex(*p, n, white));
+  }
+  return vertices;
+}
+
+}  // namespace
+
+void SceneRenderer::AddDisplayModel(const std::string& name, const DisplayModel& model) {
+  assert(!model.parts.empty() && model.parts.size() <= kMaxMovingParts + 1);
+  AddMesh(name, model.parts[0].mesh);  // also frees the moving parts drawn under this name
+  std::vector<MovingPart>& parts = moving_parts_[name];
+  for (std::size_t i = 1; i < model.parts.size(); ++i) {
+    MovingPart p;
+    const std::vector<Vertex> vertices = FlatShaded(model.parts[i].mesh);
+    Upload(p.buffer.vao, p.buffer.vbo, vertices);
+    p.buffer.count = static_cast<GLsizei>(vertices.size());
+    p.pivot_body_m = model.parts[i].pivot_body_m;
+    p.axis_body = model.parts[i].axis_body;
+    parts.push_back(p);
+  }
+}
+
+void SceneRenderer::AddMesh(const std::string& name, const geometry::TriangleMesh& mesh) {
+  const std::vector<Vertex> vertices = FlatShaded(mesh);
+  if (const auto moving = moving_parts_.find(name); moving != moving_parts_.end()) {
+    for (MovingPart& p : moving->second) {
+      glDeleteBuffers(1, &p.buffer.vbo);
+      glDeleteVertexArrays(1, &p.buffer.vao);
+    }
+    moving_parts_.erase(moving);
   }
   Buffer& buffer = meshes_[name];
   Upload(buffer.vao, buffer.vbo, vertices);
@@ -492,6 +526,16 @@ void SceneRenderer::Draw(const SceneFrame& frame, int width, int height) {
     if (it == meshes_.end()) continue;
     DrawLit(it->second, view_projection, cam.position_ned_m, o.position_ned_m, o.q_ned_from_body,
             o.color, false);
+    // Moving parts: p -> pivot + R (p - pivot) in body axes, then the body's pose.
+    if (const auto moving = moving_parts_.find(o.mesh); moving != moving_parts_.end())
+      for (std::size_t i = 0; i < moving->second.size(); ++i) {
+        const MovingPart& p = moving->second[i];
+        const math::Quat turn(Eigen::AngleAxisd(o.part_angles_rad[i], p.axis_body));
+        const math::Vec3 origin =
+            o.position_ned_m + o.q_ned_from_body * (p.pivot_body_m - turn * p.pivot_body_m);
+        DrawLit(p.buffer, view_projection, cam.position_ned_m, origin, o.q_ned_from_body * turn,
+                o.color, false);
+      }
   }
 
   if (!frame.lines.empty()) {

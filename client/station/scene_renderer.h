@@ -15,6 +15,7 @@
 #include <epoxy/gl.h>
 
 #include <Eigen/Core>
+#include <array>
 #include <expected>
 #include <map>
 #include <memory>
@@ -23,17 +24,22 @@
 
 #include "client/station/camera.h"
 #include "client/station/cloud_deck.h"
+#include "client/station/display_model.h"
 #include "shared/common/error.h"
 #include "shared/environment/terrain.h"
 #include "shared/geometry/mesh.h"
 
 namespace sortie::station {
 
+inline constexpr std::size_t kMaxMovingParts = 8;
+
 struct SceneObject {
-  std::string mesh;  // a mesh given to AddMesh
+  std::string mesh;  // a mesh given to AddMesh or AddDisplayModel
   math::Vec3 position_ned_m = math::Vec3::Zero();
   math::Quat q_ned_from_body = math::Quat::Identity();
   Eigen::Vector3f color{0.6f, 0.6f, 0.62f};
+  // A display model's moving parts, turned about their hinges (PartAngles), rad.
+  std::array<float, kMaxMovingParts> part_angles_rad{};
 };
 
 // A round's path over the last frame, or a flash (impact, hit, explosion).
@@ -61,6 +67,10 @@ class SceneRenderer {
 
   // Makes a mesh drawable under `name` (flat-shaded, body axes as in the mesh file).
   void AddMesh(const std::string& name, const geometry::TriangleMesh& mesh);
+  // Makes a display model drawable under `name` (replacing a mesh of that name): its
+  // body, and its moving parts each turned about its hinge by the object's angle.
+  // Pre: model.parts.size() <= kMaxMovingParts + 1.
+  void AddDisplayModel(const std::string& name, const DisplayModel& model);
   bool HasMesh(const std::string& name) const { return meshes_.count(name) != 0; }
 
   // Draws the frame into the current framebuffer of `width` x `height` pixels.
@@ -87,6 +97,12 @@ class SceneRenderer {
   Buffer runways_;
   Buffer lines_;
   std::map<std::string, Buffer> meshes_;
+  struct MovingPart {
+    Buffer buffer;
+    math::Vec3 pivot_body_m = math::Vec3::Zero();
+    math::Vec3 axis_body = math::Vec3::UnitY();
+  };
+  std::map<std::string, std::vector<MovingPart>> moving_parts_;
 };
 
 }  // namespace sortie::station

@@ -59,6 +59,13 @@ std::unique_ptr<SceneRenderer> MakeRenderer(const environment::Terrain& terrain)
   }
   for (const std::string_view name : geometry::TargetMeshNames())
     if (auto mesh = geometry::LoadTargetMesh(name)) (*renderer)->AddMesh(std::string(name), *mesh);
+  // The aircraft's display models (moving surfaces) over their one-piece meshes.
+  for (const std::string_view name : DisplayModelNames()) {
+    if (auto model = LoadDisplayModel(name))
+      (*renderer)->AddDisplayModel(std::string(name), *model);
+    else
+      spdlog::warn("station: {}", model.error().message);
+  }
   return std::move(*renderer);
 }
 

@@ -11,6 +11,11 @@ Frames: metres, body axes x forward, y right, z down. Ground vehicles have their
 on the ground at the vehicle's centre (z <= 0 is the vehicle); the banner and the drone
 have it at the centre of their bounding box; the F-16 at its centre of gravity.
 
+The aircraft also have display meshes (f16_display.obj, c172_display.obj) for the
+stations: the same shapes with the moving surfaces as separate OBJ groups (`g NAME`),
+each with a hinge in a sidecar table (NAME_display.hinges; README.md gives the format):
+a pivot, an axis and the effectors whose sum turns the part about it.
+
 Run from anywhere; rewrites the .obj files next to this script (or into the folder
 given as the only argument). The output is deterministic: running it twice gives
 byte-identical files, so a diff shows exactly what a change to this script did.
@@ -335,6 +340,122 @@ def c172():
     return parts
 
 
+def hinge_axis(a, b):
+    """The unit vector from point a to point b."""
+    d = [b[i] - a[i] for i in range(3)]
+    n = math.sqrt(sum(c * c for c in d))
+    return tuple(c / n for c in d)
+
+
+def mirror_y(polygon):
+    """A planform polygon (x, y) mirrored to the other side."""
+    return [(x, -y) for x, y in polygon]
+
+
+def f16_display():
+    """The F-16 for the stations: the collision mesh's body (its stabilator pair taken
+    out), the stabilators as two all-moving halves, the flaperons and the rudder. Each
+    moving part sits inside the fixed surface it belongs to (a little thinner) at zero
+    deflection, so the shape at rest is the collision mesh's."""
+    parts = f16()
+    parts.pop(5)  # the stabilator pair, through the fuselage: replaced by the halves
+    groups = [("body", parts)]
+    # Stabilators from inside the fuselage (y = 0.5), pivoting at 7.6 m aft, about +y
+    # (a positive angle is trailing edge down). Roll: 0.25 of the aileron, differential
+    # (the flight control's ~5 degrees of tail at the aileron's 21.5).
+    right_stab = [(-6.658, 0.5), (-8.3, 2.79), (-8.95, 2.79), (-8.991, 0.5)]
+    # Flaperons: the inboard trailing edge, y 0.7..3.0, 0.6 m of chord.
+    right_flaperon = [(-2.977, 0.7), (-2.9, 3.0), (-3.5, 3.0), (-3.577, 0.7)]
+    hinges = []
+    for side, sign, roll in (("right", 1.0, 1.0), ("left", -1.0, -1.0)):
+        polygon = right_stab if sign > 0 else mirror_y(right_stab)
+        groups.append((f"stabilator_{side}", [prism(Z, -0.035, 0.055, polygon)]))
+        hinges.append((f"stabilator_{side}", (-7.6, sign * 0.5, 0.01), (0.0, 1.0, 0.0),
+                       [("elevator_rad", 1.0), ("aileron_rad", 0.25 * roll)]))
+        polygon = right_flaperon if sign > 0 else mirror_y(right_flaperon)
+        groups.append((f"flaperon_{side}", [prism(Z, -0.02, 0.12, polygon)]))
+        a, b = (-2.977, 0.7 * sign, 0.05), (-2.9, 3.0 * sign, 0.05)
+        axis = hinge_axis(a, b) if sign > 0 else hinge_axis(b, a)  # towards +y either side
+        # A positive aileron rolls left wing down: the right flaperon's trailing edge down.
+        hinges.append((f"flaperon_{side}", a, axis, [("aileron_rad", roll)]))
+    # Rudder: the fin's trailing edge from z = -0.9 to -2.5, 0.6 m of chord, hinged on
+    # the line of its leading edge, axis pointing down (a positive angle is trailing edge
+    # left).
+    groups.append(("rudder", [prism(Y, -0.05, 0.05, [(-0.9, -7.945), (-2.5, -7.749),
+                                                      (-2.5, -8.349), (-0.9, -8.545)])]))
+    hinges.append(("rudder", (-7.945, 0.0, -0.9), hinge_axis((-7.749, 0.0, -2.5), (-7.945, 0.0, -0.9)),
+                   [("rudder_rad", 1.0)]))
+    return groups, hinges
+
+
+def c172_display():
+    """The Cessna 172 for the stations: the collision mesh's body, the elevator, the
+    rudder, the ailerons and the flaps, each inside its fixed surface at rest."""
+    groups = [("body", c172())]
+    hinges = []
+    # Elevator: the horizontal tail's aft 0.3-0.45 m, hinged at 5.75 m aft, about +y.
+    groups.append(("elevator", [prism(Z, -0.29, -0.23, [(-5.75, -1.6), (-5.75, 1.6), (-6.06, 1.6),
+                                                         (-6.2, 0.0), (-6.06, -1.6)])]))
+    hinges.append(("elevator", (-5.75, 0.0, -0.26), (0.0, 1.0, 0.0), [("elevator_rad", 1.0)]))
+    # Rudder: the fin aft of 5.75 m, a vertical hinge (axis down: trailing edge left).
+    groups.append(("rudder", [prism(Y, -0.04, 0.04, [(-0.32, -5.75), (-1.58, -5.75), (-1.58, -6.098),
+                                                      (-0.32, -6.198)])]))
+    hinges.append(("rudder", (-5.75, 0.0, -0.32), (0.0, 0.0, 1.0), [("rudder_rad", 1.0)]))
+    # Ailerons outboard (y 3.0..5.3) and flaps inboard (0.6..3.0): the wing's aft 0.34 m.
+    # aileron_rad is the left one's (trailing edge down); the right one mirrors it. The
+    # flaps' ratio is of their 30 degrees.
+    for side, sign in (("left", -1.0), ("right", 1.0)):
+        for name, y0, y1, effector, gain in (("aileron", 3.0, 5.3, "aileron_rad", -sign),
+                                             ("flap", 0.6, 3.0, "flaps_ratio", math.radians(30.0))):
+            polygon = [(-0.59, y0), (-0.59, y1), (-0.93, y1), (-0.93, y0)]
+            if sign < 0:
+                polygon = mirror_y(polygon)
+            groups.append((f"{name}_{side}", [prism(Z, -0.65, -0.53, polygon)]))
+            hinges.append((f"{name}_{side}", (-0.59, sign * y0, -0.59), (0.0, 1.0, 0.0),
+                           [(effector, gain)]))
+    return groups, hinges
+
+
+def write_display(out_dir, name, description, groups, hinges):
+    """The display mesh (one OBJ group per part, the body first) and its hinge table."""
+    lines = [f"# {name}_display: {description}.",
+             "# Authored for Sortie, generated by shared/geometry/meshes/generate.py; do not edit.",
+             "# Metres; body axes x forward, y right, z down. Groups: the body, then each moving",
+             f"# part (its hinge in {name}_display.hinges).",
+             f"o {name}_display"]
+    offset = 0
+    triangles = 0
+    for group, parts in groups:
+        lines.append(f"g {group}")
+        for part in parts:
+            for v in part.vertices:
+                lines.append("v " + " ".join(format_number(c) for c in v))
+            for a, b, c in part.triangles:
+                lines.append(f"f {a + 1 + offset} {b + 1 + offset} {c + 1 + offset}")
+            offset += len(part.vertices)
+            triangles += len(part.triangles)
+    with open(os.path.join(out_dir, f"{name}_display.obj"), "w", encoding="ascii", newline="\n") as out:
+        out.write("\n".join(lines) + "\n")
+    table = [f"# {name}_display's moving parts: generated by shared/geometry/meshes/generate.py; do not edit.",
+             "# part pivot_x pivot_y pivot_z axis_x axis_y axis_z effector*gain ...",
+             "# The part turns about the axis through the pivot (body axes, m) by the sum of",
+             "# gain x effector (rad), right-handed: a positive angle about +y is trailing edge down."]
+    for group, pivot, axis, terms in hinges:
+        table.append(" ".join([group] + [format_number(c) for c in pivot] +
+                              [format_number(c) for c in axis] +
+                              [f"{effector}*{format_number(gain)}" for effector, gain in terms]))
+    with open(os.path.join(out_dir, f"{name}_display.hinges"), "w", encoding="ascii", newline="\n") as out:
+        out.write("\n".join(table) + "\n")
+    return offset, triangles
+
+
+DISPLAY_MESHES = {
+    "f16": (f16_display, "the F-16 as stations draw it: the body, stabilators, flaperons and rudder"),
+    "c172": (c172_display, "the Cessna 172 as stations draw it: the body, elevator, rudder, ailerons "
+                           "and flaps"),
+}
+
+
 def recentre(parts):
     """Translates the components so that the bounding box's centre is the origin."""
     lo = [min(v[a] for p in parts for v in p.vertices) for a in range(3)]
@@ -397,6 +518,11 @@ def main():
         print(f"{name:10s} {triangles:5d} triangles {vertices:5d} vertices  "
               f"x {lo[0]:+.3f}..{hi[0]:+.3f}  y {lo[1]:+.3f}..{hi[1]:+.3f}  "
               f"z {lo[2]:+.3f}..{hi[2]:+.3f}")
+    for name, (build, description) in DISPLAY_MESHES.items():
+        groups, hinges = build()
+        vertices, triangles = write_display(out_dir, name, description, groups, hinges)
+        print(f"{name + '_display':14s} {triangles:5d} triangles {vertices:5d} vertices  "
+              f"{len(groups) - 1} moving parts")
 
 
 if __name__ == "__main__":

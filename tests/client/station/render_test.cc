@@ -4,7 +4,9 @@
 // change with the airspeed and nothing else in the picture does; dusk is darker than
 // noon; the weather's cloud deck is grey overhead under an overcast, white below from
 // above its tops, a fog inside, and covers more of the sky with more oktas. And the
-// sun's position against the solstice and equinox geometry.
+// sun's position against the solstice and equinox geometry. The F-16's elevator turns
+// its stabilators and nothing ahead of the tail; the display models' parts turn by
+// their effectors (the F-16's differential tail and flaperons, the C172's ailerons).
 #include <gtest/gtest.h>
 #include <imgui.h>
 
@@ -15,6 +17,7 @@
 
 #include "client/station/camera.h"
 #include "client/station/cloud_deck.h"
+#include "client/station/display_model.h"
 #include "client/station/gl_window.h"
 #include "client/station/hud.h"
 #include "client/station/overlay.h"
@@ -316,6 +319,113 @@ TEST(CloudDeck, TheCameraIsInCloudWhereTheDeckIsDrawn) {
       sum += InCloud(sct, math::Vec3(i * 173.0 - 17000.0, j * 191.0 + 3000.0, -1500.0));
   EXPECT_NEAR(sum / n, 3.0 / 8.0, 0.06);
   EXPECT_EQ(InCloud(CloudDeck{0, 1000.0, 2000.0}, math::Vec3(0.0, 0.0, -1500.0)), 0.0);
+}
+
+TEST_F(RenderTest, TheElevatorMovesOnlyTheTail) {
+  // The F-16 from its right side, 18 m away (nose to the right of the picture), with the
+  // elevator at 0 and at +20 degrees (trailing edge down).
+  const auto model = LoadDisplayModel("f16");
+  ASSERT_TRUE(model) << model.error().message;
+  renderer_->AddDisplayModel("f16-parts", *model);
+  const math::Vec3 at(0.0, 0.0, -1000.0);
+  SceneFrame frame;
+  frame.camera.position_ned_m = at + math::Vec3(0.0, 18.0, 0.0);
+  frame.camera.q_ned_from_camera = math::QuatFromEuler({0.0, 0.0, -90.0 * kDeg});  // looking west
+  frame.camera.vertical_fov_rad = 60.0 * kDeg;
+  frame.sun_ned = math::Vec3(-0.3, 0.6, -0.7).normalized();
+  const std::array<std::string_view, 5> names = {"elevator_rad", "aileron_rad", "rudder_rad",
+                                                 "power_percent", "afterburner_ratio"};
+  std::array<double, 5> values{};
+  SceneObject o{"f16-parts", at, math::Quat::Identity(), {0.55f, 0.57f, 0.62f}, {}};
+  PartAngles(*model, names, values, o.part_angles_rad);
+  frame.objects = {o};
+  const auto rest = Render(frame);
+  values[0] = 20.0 * kDeg;
+  PartAngles(*model, names, values, frame.objects[0].part_angles_rad);
+  const auto up = Render(frame);
+  KeepPicture("elevator-0", rest);
+  KeepPicture("elevator-20", up);
+  // Everything that changed is aft of the stabilators' leading edge (6.3 m aft of the
+  // c.g., a little ahead of it for the turned root), on the picture's left.
+  const auto tail = ProjectDirection(
+      frame.camera, at + math::Vec3(-6.0, 0.0, 0.0) - frame.camera.position_ned_m, kWidth, kHeight);
+  ASSERT_TRUE(tail);
+  int changed = 0, ahead = 0;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x)
+      if (std::memcmp(Pixel(rest, x, y), Pixel(up, x, y), 3) != 0) {
+        ++changed;
+        ahead += x > tail->x();
+      }
+  EXPECT_GT(changed, 200) << "the stabilators turned";
+  EXPECT_EQ(ahead, 0) << "nothing ahead of the tail changed";
+}
+
+TEST(DisplayModel, PartsTurnByTheirEffectorsWithTheF16sDifferentialTail) {
+  const auto f16 = LoadDisplayModel("f16");
+  ASSERT_TRUE(f16) << f16.error().message;
+  ASSERT_EQ(f16->parts[0].name, "body");
+  const auto angle = [](const DisplayModel& m, const std::array<float, kMaxMovingParts>& a,
+                        const std::string& part) {
+    for (std::size_t i = 1; i < m.parts.size(); ++i)
+      if (m.parts[i].name == part) return static_cast<double>(a[i - 1]);
+    ADD_FAILURE() << "no part " << part;
+    return 0.0;
+  };
+  const std::array<std::string_view, 3> names = {"elevator_rad", "aileron_rad", "rudder_rad"};
+  const std::array<double, 3> values = {0.1, 0.2, -0.3};
+  std::array<float, kMaxMovingParts> a{};
+  PartAngles(*f16, names, values, a);
+  // A positive aileron rolls left wing down: the right flaperon and stabilator down.
+  EXPECT_NEAR(angle(*f16, a, "stabilator_right"), 0.1 + 0.25 * 0.2, 1e-6);
+  EXPECT_NEAR(angle(*f16, a, "stabilator_left"), 0.1 - 0.25 * 0.2, 1e-6);
+  EXPECT_NEAR(angle(*f16, a, "flaperon_right"), 0.2, 1e-6);
+  EXPECT_NEAR(angle(*f16, a, "flaperon_left"), -0.2, 1e-6);
+  EXPECT_NEAR(angle(*f16, a, "rudder"), -0.3, 1e-6);
+  // The C172: the data's aileron is the left one; flaps as a ratio of 30 degrees.
+  const auto c172 = LoadDisplayModel("c172");
+  ASSERT_TRUE(c172) << c172.error().message;
+  const std::array<std::string_view, 4> c_names = {"elevator_rad", "aileron_rad", "rudder_rad",
+                                                   "flaps_ratio"};
+  const std::array<double, 4> c_values = {0.05, 0.1, 0.0, 0.5};
+  PartAngles(*c172, c_names, c_values, a);
+  EXPECT_NEAR(angle(*c172, a, "aileron_left"), 0.1, 1e-6);
+  EXPECT_NEAR(angle(*c172, a, "aileron_right"), -0.1, 1e-6);
+  EXPECT_NEAR(angle(*c172, a, "flap_left"), 15.0 * kDeg, 1e-6);
+  EXPECT_NEAR(angle(*c172, a, "elevator"), 0.05, 1e-6);
+  // At rest each moving part lies within the collision mesh's box (the same aircraft).
+  for (const char* name : {"f16", "c172"}) {
+    const auto m = LoadDisplayModel(name);
+    const auto collision = geometry::LoadTargetMesh(name);
+    ASSERT_TRUE(m && collision);
+    geometry::Aabb box = collision->Bounds();
+    box.min -= math::Vec3::Constant(1e-6);
+    box.max += math::Vec3::Constant(1e-6);
+    for (const DisplayPart& p : m->parts)
+      for (const math::Vec3& v : p.mesh.Vertices())
+        EXPECT_TRUE(box.Contains(v)) << name << "." << p.name;
+  }
+}
+
+TEST(DisplayModel, BadFilesFailNamingTheLine) {
+  const std::string obj =
+      "o x\ng body\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\ng flap\nf 1 2 4\n";
+  const auto error = [&](const std::string& o, const std::string& h) {
+    const auto m = ParseDisplayModel("x", o, "x.obj", h, "x.hinges");
+    return m ? std::string("accepted") : m.error().message;
+  };
+  EXPECT_EQ(error(obj, "flap 0 0 0 0 1 0 flaps_ratio*0.5\n"), "accepted");
+  EXPECT_EQ(error(obj, "# nothing\n"), "x.hinges: no hinge for the moving part 'flap'");
+  EXPECT_EQ(error(obj, "slat 0 0 0 0 1 0 flaps_ratio*0.5\n"),
+            "x.hinges:1: 'slat' is not a moving part of x.obj");
+  EXPECT_EQ(error(obj, "flap 0 0 0 0 0 0 flaps_ratio*0.5\n"),
+            "x.hinges:1: the axis of 'flap' is zero");
+  EXPECT_EQ(error(obj, "flap 0 0 0 0 1 0 flaps_ratio\n"),
+            "x.hinges:1: 'flaps_ratio' is not effector*gain");
+  EXPECT_EQ(error(obj + "f 1 2 9\n", "flap 0 0 0 0 1 0 a*1\n"),
+            "x.obj:10: '9' is not a vertex defined above");
+  EXPECT_EQ(error(obj + "vt 0 0\n", "flap 0 0 0 0 1 0 a*1\n"),
+            "x.obj:10: unsupported statement 'vt'");
 }
 
 TEST(SunPosition, FollowsTheSolsticesAndEquinoxes) {

@@ -1,6 +1,8 @@
 # sortie_link: the Asio client connection every client program shares (connect, Hello,
-# requests matched to replies, inputs, snapshots, measurements).
-add_library(sortie_link STATIC link.cc histogram.cc endpoint.cc)
+# requests matched to replies, inputs, snapshots, measurements), and the resilient
+# session link (reconnects, rejoins, input timer) stations and motion platforms follow
+# their session with.
+add_library(sortie_link STATIC link.cc histogram.cc endpoint.cc session_link.cc)
 target_link_libraries(sortie_link PUBLIC sortie_wire Boost::headers Threads::Threads spdlog::spdlog)
 
 # sortie_client_view: what a station makes of its link: the own aircraft predicted with

@@ -23,6 +23,7 @@
 
 #include "client/link/entity_track.h"
 #include "client/link/own_prediction.h"
+#include "client/link/session_listener.h"
 #include "client/link/server_clock.h"
 #include "shared/environment/terrain.h"
 #include "shared/wire/event.h"
@@ -52,7 +53,7 @@ struct ViewEntity {
   bool removed = false;  // left, was removed or destroyed: kept one Poll for the station
 };
 
-class WorldView {
+class WorldView final : public SessionListener {
  public:
   // `models` outlives the view. A session's terrain comes with its Joined (flat
   // terrain, from its TerrainInfo) or from SetTerrain (a station that loaded the range's
@@ -60,12 +61,12 @@ class WorldView {
   explicit WorldView(const vehicle::VehicleModels& models, PredictionOptions prediction = {});
 
   // ---- Network side: any thread; never blocks longer than a swap.
-  void OnJoined(const v1::Joined& joined, double now_s);
-  void OnSnapshot(const v1::Snapshot& snapshot, double arrival_s);
-  void OnEvents(const v1::EventBatch& batch);
-  void OnOwnState(const v1::OwnVehicleState& state);
-  void OnInputSent(std::uint32_t sequence, const control::PilotControls& controls, double sent_s);
-  void OnConnectionLost(const std::string& reason);
+  void OnJoined(const v1::Joined& joined, double now_s) override;
+  void OnSnapshot(const v1::Snapshot& snapshot, double arrival_s) override;
+  void OnEvents(const v1::EventBatch& batch) override;
+  void OnOwnState(const v1::OwnVehicleState& state) override;
+  void OnInputSent(std::uint32_t sequence, const control::PilotControls& controls, double sent_s) override;
+  void OnConnectionLost(const std::string& reason) override;
 
   // ---- Render side: once per frame, then the accessors.
   void Poll(double now_s);

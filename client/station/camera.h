@@ -34,7 +34,7 @@ struct ViewTarget {
 };
 
 struct ViewOptions {
-  math::Vec3 eye_body_m = math::Vec3(4.5, 0.0, -0.9);  // the pilot's eye from the c.g.
+  math::Vec3 eye_body_m = math::Vec3(4.5, 0.0, -0.9);  // the pilot's eye from the c.g. (the frame builder sets the type's)
   double look_yaw_rad = 0.0;    // free look (hat or mouse), cockpit view
   double look_pitch_rad = 0.0;
   double chase_distance_m = 30.0;

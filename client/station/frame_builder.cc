@@ -118,7 +118,13 @@ BuiltFrame FrameBuilder::Build(const link::WorldView& view, const FrameChoice& c
   out.has_subject = true;
   const wire::EntitySample& s = subject->sample;
   const ViewTarget target{s.position_ned_m, s.q_ned_from_body, s.velocity_ned_mps};
-  out.scene.camera = MakeCamera(choice.view, target, choice.options, choice.vertical_fov_rad);
+  ViewOptions view_options = choice.options;
+  if (const auto it = view.Entities().find(out.subject); it != view.Entities().end())
+    if (const auto type = vehicle::FindVehicleByWireType(it->second.info.aircraft_type())) {
+      const auto& eye = vehicle::InfoOf(*type).eye_body_m;
+      view_options.eye_body_m = math::Vec3(eye[0], eye[1], eye[2]);
+    }
+  out.scene.camera = MakeCamera(choice.view, target, view_options, choice.vertical_fov_rad);
 
   // Instruments.
   FlightValues& f = out.hud.flight;

@@ -14,13 +14,13 @@
 #include <thread>
 
 #include "client/link/histogram.h"
+#include "client/link/session_link.h"
 #include "client/station/frame_builder.h"
 #include "client/station/gl_window.h"
 #include "client/station/hud.h"
 #include "client/station/overlay.h"
 #include "client/station/scene_renderer.h"
 #include "client/station/station_input.h"
-#include "client/station/station_link.h"
 #include "client/station/sun_position.h"
 #include "shared/environment/dem/dem_loader.h"
 #include "shared/environment/dem/range_config_file.h"
@@ -111,7 +111,7 @@ int RunStation(const StationOptions& o) {
   }
 
   link::WorldView view(*models);
-  StationLinkOptions link_options;
+  link::SessionLinkOptions link_options;
   link_options.server = o.server;
   link_options.session_id = o.session_id;
   link_options.join_code = o.join_code;
@@ -119,7 +119,7 @@ int RunStation(const StationOptions& o) {
   link_options.aircraft_type = vehicle::InfoOf(*type).wire_type;
   link_options.observer = o.observer;
   link_options.input_rate_hz = o.input_rate_hz;
-  StationLink station_link(link_options, view);
+  link::SessionLink station_link(link_options, view);
 
   FrameBuilder builder(*models);
   std::unique_ptr<SceneRenderer> renderer = MakeRenderer(view.Terrain());

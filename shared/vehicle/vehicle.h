@@ -65,6 +65,10 @@ struct VehicleInfo {
   CircuitSpeeds circuit;          // types with landing gear
   // A stall-warning horn sounds beyond this angle of attack (0: the type has none).
   double stall_warning_alpha_rad = 0.0;
+  // The pilot's eye from the c.g., body axes (m): where the cockpit view is drawn from
+  // and a motion platform's specific force is taken (an accelerometer there reads the
+  // c.g.'s plus the rotation's terms).
+  std::array<double, 3> eye_body_m{};
 };
 
 // Where a vehicle is and how it moves: the part of its state every generic layer reads

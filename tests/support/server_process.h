@@ -150,6 +150,8 @@ class ChildProcess {
     return result;
   }
 
+  pid_t Pid() const { return pid_; }  // -1 once waited for
+
   ChildProcess(ChildProcess&& other) noexcept
       : pid_(std::exchange(other.pid_, -1)),
         out_file_(std::move(other.out_file_)),

@@ -48,6 +48,9 @@ struct C172Vehicle {
       // above is CL = (51/56)^2 CLmax = 0.83 x 1.47 = 1.22, which the data's lift curve
       // reaches at about 0.22 rad (CLmax at 0.28 rad).
       .stall_warning_alpha_rad = 0.22,
+      // The data's EYEPOINT (37, 0, 48 in) from its c.g. (41, 0, 36.5 in), structural
+      // axes (x aft, z up) turned to body axes.
+      .eye_body_m = {4.0 * 0.0254, 0.0, -11.5 * 0.0254},
   };
 
   // The data's aircraft at its maximum gross weight, 2,300 lb.

@@ -39,6 +39,9 @@ struct F16Vehicle {
       .cruise_airspeed_mps = 160.0,
       .max_airspeed_mps = 400.0,
       .circuit = {},  // no landing gear modelled: it flies no circuit
+      // An estimate (TP-1538 gives no cockpit): the canopy's eye 4.5 m ahead of and
+      // 0.9 m above the c.g. of a 15 m aircraft.
+      .eye_body_m = {4.5, 0.0, -0.9},
   };
 
   // The exact-constants model at the default c.g. (0.35 cbar), with its M61A1.

@@ -1,8 +1,9 @@
-// The station's network side, on its own thread: connects, says Hello, joins (or takes
-// its aircraft back with the resume token after a loss), feeds the world view, sends
-// the newest controls at the input rate from a steady timer, and when the connection
-// fails or ends tells the view and tries again with back-off (0.5 s doubling to 8 s).
-// A restarted server has forgotten the token: the station then joins afresh.
+// A station's (or a motion platform's) connection to its session, on its own thread:
+// connects, says Hello, joins (or takes its aircraft back with the resume token after a
+// loss), tells its listener everything that arrives, sends the newest controls at the
+// input rate from a steady timer (trainees), and when the connection fails or ends tells
+// the listener and tries again with back-off (0.5 s doubling to 8 s). A restarted
+// server has forgotten the token: the link then joins afresh.
 #pragma once
 
 #include <atomic>
@@ -15,26 +16,28 @@
 
 #include "client/link/endpoint.h"
 #include "client/link/link.h"
-#include "client/link/world_view.h"
+#include "client/link/session_listener.h"
 
-namespace sortie::station {
+namespace sortie::link {
 
-struct StationLinkOptions {
-  link::Endpoint server;
+struct SessionLinkOptions {
+  Endpoint server;
   std::uint32_t session_id = 0;
   std::string join_code;
   std::string callsign;
   int aircraft_type = 0;  // the protocol's AircraftType
   bool observer = false;
   double input_rate_hz = 250.0;
+  std::string client_name = "sortie-station";  // the Hello's, with the callsign appended
 };
 
-class StationLink {
+class SessionLink {
  public:
-  StationLink(StationLinkOptions options, link::WorldView& view);
-  ~StationLink();  // stops the thread; the connection closes
-  StationLink(const StationLink&) = delete;
-  StationLink& operator=(const StationLink&) = delete;
+  // `listener` outlives the link; it is called on the link's thread.
+  SessionLink(SessionLinkOptions options, SessionListener& listener);
+  ~SessionLink();  // stops the thread; the connection closes
+  SessionLink(const SessionLink&) = delete;
+  SessionLink& operator=(const SessionLink&) = delete;
 
   // The controls the next inputs carry (any thread; a copy under a mutex).
   void SetControls(const control::PilotControls& controls, bool trigger);
@@ -51,12 +54,12 @@ class StationLink {
   void SendInput();
   void SetStatus(std::string status);
 
-  StationLinkOptions options_;
-  link::WorldView& view_;
+  SessionLinkOptions options_;
+  SessionListener& listener_;
   boost::asio::io_context io_;
   boost::asio::steady_timer input_timer_{io_};
   boost::asio::steady_timer retry_timer_{io_};
-  std::unique_ptr<link::Link> link_;
+  std::unique_ptr<Link> link_;
   std::string resume_token_;
   double backoff_s_ = 0.5;
   std::chrono::steady_clock::time_point next_input_{};
@@ -70,4 +73,4 @@ class StationLink {
   std::thread thread_;
 };
 
-}  // namespace sortie::station
+}  // namespace sortie::link

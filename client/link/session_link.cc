@@ -1,10 +1,10 @@
-#include "client/station/station_link.h"
+#include "client/link/session_link.h"
 
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 
-namespace sortie::station {
+namespace sortie::link {
 namespace {
 
 constexpr double kMaxBackoffS = 8.0;
@@ -15,66 +15,67 @@ double NowS() {
 
 }  // namespace
 
-StationLink::StationLink(StationLinkOptions options, link::WorldView& view)
-    : options_(std::move(options)), view_(view) {
+SessionLink::SessionLink(SessionLinkOptions options, SessionListener& listener)
+    : options_(std::move(options)), listener_(listener) {
   controls_.stick.throttle = 0.7;
   boost::asio::post(io_, [this] { Connect(); });
   thread_ = std::thread([this] {
-    // One catch-all: a failure here must end the station's link cleanly, not the process.
+    // One catch-all: a failure here must end the link cleanly, not the process.
     try {
       auto work = boost::asio::make_work_guard(io_);
       io_.run();
     } catch (const std::exception& e) {
-      spdlog::error("station link: {}", e.what());
-      view_.OnConnectionLost(std::string("network thread failed: ") + e.what());
+      spdlog::error("session link: {}", e.what());
+      listener_.OnConnectionLost(std::string("network thread failed: ") + e.what());
     }
   });
 }
 
-StationLink::~StationLink() {
+SessionLink::~SessionLink() {
   io_.stop();
   thread_.join();
   link_.reset();
 }
 
-void StationLink::SetControls(const control::PilotControls& controls, bool trigger) {
+void SessionLink::SetControls(const control::PilotControls& controls, bool trigger) {
   std::lock_guard lock(mutex_);
   controls_ = controls;
   trigger_ = trigger;
 }
 
-std::string StationLink::Status() const {
+std::string SessionLink::Status() const {
   std::lock_guard lock(mutex_);
   return status_;
 }
 
-void StationLink::SetStatus(std::string status) {
+void SessionLink::SetStatus(std::string status) {
   std::lock_guard lock(mutex_);
   status_ = std::move(status);
 }
 
-void StationLink::Connect() {
+void SessionLink::Connect() {
   joined_ = false;
-  link_ = std::make_unique<link::Link>(io_);
+  link_ = std::make_unique<Link>(io_);
   SetStatus("connecting to " + options_.server.ToString());
-  link_->SetSnapshotHandler([this](const v1::Snapshot& s) { view_.OnSnapshot(s, NowS()); });
-  link_->SetEventHandler([this](const v1::EventBatch& b) { view_.OnEvents(b); });
-  link_->SetOwnStateHandler([this](const v1::OwnVehicleState& s) { view_.OnOwnState(s); });
-  link_->SetErrorHandler([this](const link::LinkError& e) {
+  link_->SetSnapshotHandler([this](const v1::Snapshot& s) { listener_.OnSnapshot(s, NowS()); });
+  link_->SetEventHandler([this](const v1::EventBatch& b) { listener_.OnEvents(b); });
+  link_->SetOwnStateHandler([this](const v1::OwnVehicleState& s) { listener_.OnOwnState(s); });
+  link_->SetErrorHandler([this](const LinkError& e) {
     if (e.fatal) return Lost(e.message);
     spdlog::warn("server: {}", e.message);  // about an input: logged, the link stays
   });
-  link_->AsyncConnect(options_.server.host, options_.server.port, [this](link::Result<void> connected) {
+  link_->AsyncConnect(options_.server.host, options_.server.port, [this](Result<void> connected) {
     if (!connected) return Lost("cannot reach " + options_.server.ToString() + ": " + connected.error().message);
-    link::HelloRequest hello;
+    HelloRequest hello;
     hello.role = options_.observer ? v1::ROLE_OBSERVER : v1::ROLE_TRAINEE;
-    hello.client_name = "sortie-station " + options_.callsign;
+    hello.client_name = options_.client_name + " " + options_.callsign;
     hello.resume_token = resume_token_;
-    link_->AsyncHello(hello, [this](link::Result<link::HelloResult> welcome) {
+    link_->AsyncHello(hello, [this](Result<HelloResult> welcome) {
       if (!welcome) {
         // A token the server no longer knows (it restarted): join afresh.
         if (!resume_token_.empty() && welcome.error().code == v1::ERROR_CODE_INVALID_ARGUMENT) {
-          spdlog::warn("station: the aircraft could not be taken back ({}); joining anew", welcome.error().message);
+          spdlog::warn("{}: the aircraft could not be taken back ({}); joining anew", options_.client_name,
+                       welcome.error().message);
           resume_token_.clear();
           return Retry();
         }
@@ -88,7 +89,7 @@ void StationLink::Connect() {
         join.set_callsign(options_.callsign);
         join.set_aircraft_type(static_cast<v1::AircraftType>(options_.aircraft_type));
       }
-      link_->AsyncJoinSession(join, [this](link::Result<v1::Joined> joined) {
+      link_->AsyncJoinSession(join, [this](Result<v1::Joined> joined) {
         if (!joined) return Lost("join refused: " + joined.error().message);
         Joined(*joined);
       });
@@ -96,27 +97,28 @@ void StationLink::Connect() {
   });
 }
 
-void StationLink::Joined(const v1::Joined& joined) {
+void SessionLink::Joined(const v1::Joined& joined) {
   joined_ = true;
   ever_joined_ = true;
   backoff_s_ = 0.5;
   if (!joined.resume_token().empty()) resume_token_ = joined.resume_token();
-  view_.OnJoined(joined, NowS());
+  listener_.OnJoined(joined, NowS());
   SetStatus("session " + std::to_string(joined.session().session_id()) + " (" + joined.session().name() + ")");
-  spdlog::info("station: joined session {} as entity {}", joined.session().session_id(), joined.entity_id());
+  spdlog::info("{}: joined session {} as entity {}", options_.client_name, joined.session().session_id(),
+               joined.entity_id());
   if (!options_.observer) SendInput();
 }
 
-void StationLink::Lost(const std::string& reason) {
-  spdlog::warn("station: {}", reason);
-  view_.OnConnectionLost(reason);
+void SessionLink::Lost(const std::string& reason) {
+  spdlog::warn("{}: {}", options_.client_name, reason);
+  listener_.OnConnectionLost(reason);
   SetStatus(reason);
   joined_ = false;
   input_timer_.cancel();
   Retry();
 }
 
-void StationLink::Retry() {
+void SessionLink::Retry() {
   retry_timer_.expires_after(std::chrono::milliseconds(static_cast<int>(backoff_s_ * 1000)));
   backoff_s_ = std::min(kMaxBackoffS, backoff_s_ * 2.0);
   retry_timer_.async_wait([this](const boost::system::error_code& ec) {
@@ -127,9 +129,9 @@ void StationLink::Retry() {
   });
 }
 
-void StationLink::SendInput() {
+void SessionLink::SendInput() {
   if (!joined_ || !link_) return;
-  link::Input input;
+  Input input;
   {
     std::lock_guard lock(mutex_);
     input.stick_roll = controls_.stick.roll;
@@ -143,7 +145,7 @@ void StationLink::SendInput() {
   }
   const double sent = NowS();
   if (auto sequence = link_->SendInput(input)) {
-    view_.OnInputSent(*sequence, link::ControlsOf(input), sent);
+    listener_.OnInputSent(*sequence, ControlsOf(input), sent);
     ++inputs_sent_;
   }
   // A steady rate: each deadline from the last, not from when the send finished.
@@ -156,4 +158,4 @@ void StationLink::SendInput() {
   });
 }
 
-}  // namespace sortie::station
+}  // namespace sortie::link

@@ -101,18 +101,6 @@ struct Seat2DofGeometry {
 
 using PlatformGeometry = std::variant<StewartGeometry, Rps3Geometry, Seat2DofGeometry>;
 
-// A platform's degrees of freedom, in the order of PlatformPose.
-enum class Dof : std::uint8_t { kSurge, kSway, kHeave, kRoll, kPitch, kYaw };
-
-struct DofSet {
-  std::uint8_t bits = 0;  // bit (1 << Dof)
-
-  constexpr bool Has(Dof dof) const { return (bits >> static_cast<unsigned>(dof)) & 1u; }
-  constexpr DofSet With(Dof dof) const {
-    return DofSet{static_cast<std::uint8_t>(bits | (1u << static_cast<unsigned>(dof)))};
-  }
-};
-
 // What the cueing may ask of the platform: Stewart all six; 3-RPS heave, roll, pitch;
 // the 2-DOF seat roll and pitch. A pose's other DOFs are ignored by Solve().
 DofSet PlatformDofs(const PlatformGeometry& geometry);

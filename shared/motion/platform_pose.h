@@ -44,6 +44,21 @@ inline bool IsFinite(const PlatformPose& pose) {
          std::isfinite(pose.pitch_rad) && std::isfinite(pose.yaw_rad);
 }
 
+// A platform's degrees of freedom, in the order of PlatformPose: what a geometry can do
+// (platform_geometry.h PlatformDofs) and so what the cueing computes.
+enum class Dof : std::uint8_t { kSurge, kSway, kHeave, kRoll, kPitch, kYaw };
+
+struct DofSet {
+  std::uint8_t bits = 0;  // bit (1 << Dof)
+
+  constexpr bool Has(Dof dof) const { return (bits >> static_cast<unsigned>(dof)) & 1u; }
+  constexpr DofSet With(Dof dof) const {
+    return DofSet{static_cast<std::uint8_t>(bits | (1u << static_cast<unsigned>(dof)))};
+  }
+};
+
+inline constexpr DofSet kAllDofs{0b111111};
+
 // A platform moves at most six actuators.
 inline constexpr std::size_t kMaxActuators = 6;
 

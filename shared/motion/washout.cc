@@ -62,14 +62,14 @@ const WashoutOutput& Washout::Step(const WashoutInput& raw) {
   if (!input.specific_force_body_mps2.allFinite() || !input.omega_body_radps.allFinite())
     input = WashoutInput{};
   const math::Vec3& f = input.specific_force_body_mps2;
-  const DofMask& dof = p.dofs;
+  const DofSet dof = p.dofs;
 
   // Translational: the force in the cab's frame as it stands now, gravity added back, so
   // a level cab at 1 g asks nothing.
   const math::Mat3 cab_from_body = RotationOf(out_.pose);
   const math::Vec3 accel = cab_from_body * f + math::Vec3(0.0, 0.0, kStandardGravityMps2);
   for (int axis = 0; axis < 3; ++axis) {
-    if (!dof[axis]) continue;
+    if (!dof.Has(static_cast<Dof>(axis))) continue;
     const double scaled =
         SoftLimit(p.translation_gain[axis] * accel[axis], p.translation_limit_mps2[axis]);
     out_.translation_m[axis] = translation_[axis].Step(scaled);
@@ -86,8 +86,8 @@ const WashoutOutput& Washout::Step(const WashoutInput& raw) {
   auto tilt_angle = [](double force) {
     return std::asin(std::clamp(force / kStandardGravityMps2, -1.0, 1.0));
   };
-  if (dof[kPitch]) out_.tilt_pitch_rad = toward(out_.tilt_pitch_rad, tilt_angle(fx));
-  if (dof[kRoll]) out_.tilt_roll_rad = toward(out_.tilt_roll_rad, -tilt_angle(fy));
+  if (dof.Has(Dof::kPitch)) out_.tilt_pitch_rad = toward(out_.tilt_pitch_rad, tilt_angle(fx));
+  if (dof.Has(Dof::kRoll)) out_.tilt_roll_rad = toward(out_.tilt_roll_rad, -tilt_angle(fy));
 
   // Rotational: scaled body rates as Euler-angle rates at the cab's attitude.
   math::Vec3 w;
@@ -100,7 +100,7 @@ const WashoutOutput& Washout::Step(const WashoutInput& raw) {
   const math::Vec3 euler_rates(w.x() + q_r * std::tan(theta), w.y() * cphi - w.z() * sphi,
                                q_r / ctheta);
   for (int axis = 0; axis < 3; ++axis)
-    if (dof[kRoll + axis]) out_.rotation_rad[axis] = rotation_[axis].Step(euler_rates[axis]);
+    if (dof.Has(static_cast<Dof>(static_cast<int>(Dof::kRoll) + axis))) out_.rotation_rad[axis] = rotation_[axis].Step(euler_rates[axis]);
 
   out_.pose.position_m = out_.translation_m;
   out_.pose.roll_rad = out_.rotation_rad.x() + out_.tilt_roll_rad;

@@ -30,12 +30,6 @@ namespace sortie::motion {
 inline constexpr double kWashoutStepS = 0.001;
 inline constexpr double kStandardGravityMps2 = 9.80665;
 
-// Which of the pose's degrees of freedom a platform has, in PlatformPose's order:
-// surge, sway, heave, roll, pitch, yaw. Cues a platform cannot give are not computed
-// (a 3-DOF platform gives surge and sway only by tilt).
-using DofMask = std::array<bool, 6>;
-enum Dof { kSurge = 0, kSway, kHeave, kRoll, kPitch, kYaw };
-inline constexpr DofMask kAllDofs = {true, true, true, true, true, true};
 
 // The parameters of one platform's washout. Defaults: the middle of the ranges the
 // literature quotes for the classical algorithm (shared reference notes on motion
@@ -62,7 +56,9 @@ struct WashoutParams {
   math::Vec3 rotation_limit_radps = math::Vec3(0.5, 0.5, 0.5);  // soft limit after the gain
   math::Vec3 rotation_wn_radps = math::Vec3(1.0, 1.0, 1.0);
   math::Vec3 rotation_zeta = math::Vec3(1.0, 1.0, 1.0);
-  DofMask dofs = kAllDofs;
+  // The platform's degrees of freedom: cues it cannot give are not computed (a 3-DOF
+  // platform gives surge and sway only by tilt).
+  DofSet dofs = kAllDofs;
 };
 
 // What the washout needs of the aircraft at one instant.

@@ -146,7 +146,7 @@ TEST(WashoutTest, RollRateStepWashesOutWithThePredictedPeak) {
 
 TEST(WashoutTest, ThreeDofPlatformIsNeverAskedForSurgeSwayOrYaw) {
   WashoutParams params;
-  params.dofs = {false, false, true, true, true, false};
+  params.dofs = DofSet{}.With(Dof::kHeave).With(Dof::kRoll).With(Dof::kPitch);
   Washout washout{params};
   WashoutInput turning;
   turning.specific_force_body_mps2 = math::Vec3(3.0, 2.0, -1.5 * kG);

@@ -14,3 +14,14 @@ add_library(sortie_motion_drivers STATIC
 target_link_libraries(sortie_motion_drivers
   PUBLIC sortie_core tomlplusplus::tomlplusplus
   PRIVATE Boost::headers Threads::Threads)
+
+# ---- The loop: the platform file read whole, the feed of the followed aircraft from the
+# session link, and the update loop (cueing, limits, output) on its own thread.
+add_library(sortie_motion_loop STATIC platform_config.cc motion_feed.cc motion_loop.cc)
+target_link_libraries(sortie_motion_loop
+  PUBLIC sortie_motion_config sortie_motion_drivers sortie_motion_cueing sortie_link
+  PRIVATE spdlog::spdlog)
+
+# sortie-motion: a platform on its own computer, following one aircraft as an observer.
+add_executable(sortie-motion main.cc)
+target_link_libraries(sortie-motion PRIVATE sortie_motion_loop CLI11::CLI11)

@@ -39,7 +39,8 @@ add_library(sortie_station_frame STATIC frame_builder.cc)
 target_link_libraries(sortie_station_frame PUBLIC sortie_station_view sortie_client_view)
 
 add_executable(sortie-station main.cc station.cc)
-target_link_libraries(sortie-station PRIVATE sortie_station_frame sortie_station_input sortie_dem CLI11::CLI11)
+target_link_libraries(sortie-station PRIVATE sortie_station_frame sortie_station_input sortie_dem sortie_motion_loop
+                      CLI11::CLI11)
 # Under the sanitizers, keep Mesa's driver loaded to the end (tests/support/no_dlclose.cc
 # says why), so that a station run by the tests exits with a clean leak report.
 if(SORTIE_SANITIZERS)

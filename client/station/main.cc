@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   app.add_option("--frame-rate", o.frame_rate_hz, "headless frames per second")->check(CLI::Range(1.0, 500.0));
   app.add_option("--input-rate", o.input_rate_hz, "pilot inputs sent per second (default 250)")
       ->check(CLI::Range(10.0, 1000.0));
+  app.add_option("--motion", o.motion_file,
+                 "drive a motion platform described by this file (deploy/motion/*.toml; F12: emergency stop)");
   app.add_option("--input-mapping", o.input_mapping, "a TOML file mapping the stick's axes and buttons");
   app.add_option("--range", o.range_file,
                  "the server's configuration file: its [range] terrain is loaded and drawn (else flat ground)");

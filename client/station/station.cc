@@ -15,6 +15,9 @@
 
 #include "client/link/histogram.h"
 #include "client/link/session_link.h"
+#include "client/motion/motion_feed.h"
+#include "client/motion/motion_loop.h"
+#include "client/motion/platform_config.h"
 #include "client/station/frame_builder.h"
 #include "client/station/gl_window.h"
 #include "client/station/hud.h"
@@ -23,6 +26,7 @@
 #include "client/station/station_input.h"
 #include "client/station/sun_position.h"
 #include "shared/environment/dem/dem_loader.h"
+#include "shared/environment/dem/orthophoto.h"
 #include "shared/environment/dem/range_config_file.h"
 #include "shared/geometry/target_meshes.h"
 #include "shared/vehicle/registry.h"
@@ -119,7 +123,35 @@ int RunStation(const StationOptions& o) {
   link_options.aircraft_type = vehicle::InfoOf(*type).wire_type;
   link_options.observer = o.observer;
   link_options.input_rate_hz = o.input_rate_hz;
-  link::SessionLink station_link(link_options, view);
+  // The motion platform (--motion): its own loop on its own thread, fed by the same
+  // link; a platform that cannot be opened leaves the station flying without motion.
+  std::unique_ptr<motion::MotionFeed> motion_feed;
+  std::unique_ptr<motion::MotionLoop> motion_loop;
+  std::string motion_trouble;
+  if (!o.motion_file.empty()) {
+    auto config = motion::LoadMotionConfig(o.motion_file);
+    if (!config) {
+      spdlog::error("station: --motion: {}", config.error().message);
+      return 2;
+    }
+    motion_feed = std::make_unique<motion::MotionFeed>(
+        motion::FollowTarget{.own = !o.observer, .callsign = o.follow});
+    motion_loop = std::make_unique<motion::MotionLoop>(*config, *motion_feed,
+                                                       motion::MakeSink(config->output));
+    if (auto started = motion_loop->Start(); !started) {
+      spdlog::error("station: motion platform: {}; flying without motion", started.error().message);
+      motion_trouble = "MOTION PLATFORM: " + started.error().message;
+      motion_loop.reset();
+    } else {
+      spdlog::info("station: motion platform {} to {} (F12: emergency stop)", o.motion_file,
+                   motion_loop->SinkName());
+    }
+  }
+  link::ListenerFanOut listeners({&view, motion_feed.get()});
+  link::SessionLink station_link(link_options, motion_loop
+                                                   ? static_cast<link::SessionListener&>(listeners)
+                                                   : static_cast<link::SessionListener&>(view));
+  bool motion_stopped = false;
 
   FrameBuilder builder(*models);
   std::unique_ptr<SceneRenderer> renderer = MakeRenderer(view.Terrain());
@@ -143,6 +175,11 @@ int RunStation(const StationOptions& o) {
   }
   std::future<std::expected<environment::Terrain, Error>> terrain_loading;
   std::uint32_t terrain_for_session = 0;
+  // Its orthophoto (loaded beside the terrain), draped once the renderer draws that terrain.
+  std::future<std::expected<environment::Orthophoto, Error>> photo_loading;
+  std::optional<environment::Orthophoto> photo;
+  std::shared_ptr<const environment::Terrain> range_terrain;  // the --range terrain, once in use
+  bool photo_draped = false;
 
   link::Histogram frame_us, work_us;
   std::uint64_t frame = 0, lost_at_frame = 0;
@@ -159,6 +196,13 @@ int RunStation(const StationOptions& o) {
       input.HandleEvent(event);
       if (event.type == SDL_QUIT) quit = true;
       if (event.type == SDL_KEYDOWN && event.key.keysym.sym == SDLK_ESCAPE) quit = true;
+      // The motion platform's emergency stop: to neutral, latched until pressed again.
+      if (motion_loop && event.type == SDL_KEYDOWN && event.key.keysym.sym == SDLK_F12 &&
+          event.key.repeat == 0) {
+        motion_stopped = !motion_stopped;
+        motion_loop->EmergencyStop(motion_stopped);
+        spdlog::warn("station: motion platform {}", motion_stopped ? "emergency stop" : "released");
+      }
     }
     const double now_s = NowS();
     const PilotCommand command = input.Sample(std::min(0.1, now_s - last_s));
@@ -181,6 +225,30 @@ int RunStation(const StationOptions& o) {
         if (!range_origin) return std::unexpected(range_origin.error());
         return environment::LoadRangeTerrain(config, *range_origin);
       });
+      if (!range_config->terrain.orthophoto.empty())
+        photo_loading = std::async(
+            std::launch::async,
+            [file = range_config->terrain.orthophoto,
+             radius = range_config->terrain.dem_options.radius_m,
+             origin = geodesy::Geodetic{g.latitude_deg(), g.longitude_deg(), g.altitude_m()}]()
+                -> std::expected<environment::Orthophoto, Error> {
+              auto range_origin = geodesy::RangeOrigin::Make(origin);
+              if (!range_origin) return std::unexpected(range_origin.error());
+              return environment::LoadOrthophoto(file, *range_origin, radius);
+            });
+    }
+    if (photo_loading.valid() &&
+        photo_loading.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+      auto loaded = photo_loading.get();
+      if (!loaded) {
+        spdlog::error("station: the range's orthophoto: {} (drawing the procedural ground)",
+                      loaded.error().message);
+      } else {
+        spdlog::info("station: orthophoto {} x {} texels of {:.1f} m", loaded->cols, loaded->rows,
+                     loaded->spacing_m);
+        photo = std::move(*loaded);
+        photo_draped = false;
+      }
     }
     if (terrain_loading.valid() && terrain_loading.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
       auto terrain = terrain_loading.get();
@@ -193,7 +261,8 @@ int RunStation(const StationOptions& o) {
                      terrain->Name(), terrain->Checksum(), expected.name(), expected.checksum());
       } else {
         spdlog::info("station: terrain '{}' loaded, the session's", terrain->Name());
-        view.SetTerrain(std::make_shared<const environment::Terrain>(std::move(*terrain)));
+        range_terrain = std::make_shared<const environment::Terrain>(std::move(*terrain));
+        view.SetTerrain(range_terrain);
       }
     }
     // Link state changes, with how many frames went by meanwhile (frames never wait).
@@ -212,6 +281,11 @@ int RunStation(const StationOptions& o) {
       drawn_terrain = view.SharedTerrain();
       renderer = MakeRenderer(*drawn_terrain);
       if (!renderer) return 1;
+      photo_draped = false;
+    }
+    if (photo && !photo_draped && range_terrain && drawn_terrain == range_terrain) {
+      renderer->SetOrthophoto(*photo);
+      photo_draped = true;
     }
     if (o.observer && !o.follow.empty()) {
       for (const auto& [id, e] : view.Entities())
@@ -231,6 +305,10 @@ int RunStation(const StationOptions& o) {
       built.hud.warnings.banner = "CONNECTION LOST: " + view.LostReason();
     else if (view.State() == link::LinkState::kConnecting)
       built.hud.warnings.banner = station_link.Status();
+    else if (motion_stopped)
+      built.hud.warnings.banner = "MOTION STOPPED (F12 releases)";
+    else if (!motion_trouble.empty() && frame < 600)
+      built.hud.warnings.banner = motion_trouble;
     if (sound) {
       SoundState s = built.sound;
       if (!built.has_subject) s = SoundState{}, s.engine = SoundState::Engine::kNone;
@@ -282,6 +360,15 @@ int RunStation(const StationOptions& o) {
     frame_us.Add(std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - frame_start).count());
   }
 
+  if (motion_loop) {
+    motion_loop->Shutdown();  // to neutral before the link goes
+    const auto m = motion_loop->Stats();
+    spdlog::info(
+        "station: motion platform: {} frames written, {} failed; snapshot to command p50 {:.0f} us "
+        "p99 {:.0f} us",
+        m.frames_written, m.write_failures, m.arrival_to_written_us.Percentile(0.5),
+        m.arrival_to_written_us.Percentile(0.99));
+  }
   const link::PredictionStats& p = view.Prediction();
   spdlog::info(
       "station: {} frames; frame work p50 {:.1f} ms p99 {:.1f} ms; snapshots {}, own states {}, inputs sent {}; "

@@ -24,6 +24,7 @@ struct StationOptions {
   std::string aircraft = "f16";  // a registered type's name
   bool observer = false;         // watch instead of fly
   std::string follow;            // observers: the callsign to follow (default: the first aircraft)
+  std::string motion_file;       // a motion platform's file (deploy/motion/): drive it from this station
   // Window and frames.
   int width = 1280, height = 720;
   bool headless = false;

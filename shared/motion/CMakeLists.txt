@@ -9,6 +9,7 @@ add_library(sortie_motion_kinematics STATIC
   actuator_limiter.cc)
 target_link_libraries(sortie_motion_kinematics PUBLIC sortie_core)
 
-# ---- Cueing: the classical washout, its filters and the special effects.
-add_library(sortie_motion_cueing STATIC washout.cc motion_effects.cc)
+# ---- Cueing: the classical washout, its filters and the special effects, and the
+# supervisor that decides how much of the cue may go out (homing, easing to neutral).
+add_library(sortie_motion_cueing STATIC washout.cc motion_effects.cc motion_supervisor.cc)
 target_link_libraries(sortie_motion_cueing PUBLIC sortie_core)

@@ -9,6 +9,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "client/link/link.h"
@@ -115,6 +117,32 @@ TEST_F(StationTest, AStoppedServerShowsAsLostWhileFramesGoOnAndComesBack) {
   // sanitizer build on a loaded machine draws far fewer than 60 a second.)
   const auto drawn = std::stoul(log.substr(log.find(", ", again) + 2));
   EXPECT_GT(drawn, 5u) << log;
+}
+
+// With --motion, the station drives a platform from its own aircraft: the example 3-RPS
+// file with its output turned to a CSV in the test's directory, one row per command.
+TEST_F(StationTest, DrivesAMotionPlatformFromItsOwnAircraft) {
+  std::ifstream example(SORTIE_SOURCE_DIR "/deploy/motion/3rps-trainer.toml");
+  std::stringstream text;
+  text << example.rdbuf();
+  std::string platform = text.str();
+  const std::string csv = (dir_ / "motion.csv").string();
+  platform.replace(platform.find("path = \"motion-3rps.csv\""), 26, "path = \"" + csv + "\"");
+  std::ofstream(dir_ / "platform.toml") << platform;
+  auto args = Station(180, (dir_ / "motion.png").string());
+  args.insert(args.end(), {"--motion", (dir_ / "platform.toml").string()});
+  const auto run = sortie::testing::RunProcess(args, dir_, 120s);
+  const std::string log = run.out + run.err;
+  ASSERT_FALSE(run.timed_out) << log;
+  EXPECT_EQ(run.exit_code, 0) << log;
+  EXPECT_NE(log.find("motion platform " + (dir_ / "platform.toml").string()), std::string::npos) << log;
+  EXPECT_NE(log.find("motion: at neutral, stopping"), std::string::npos) << log;
+  std::ifstream rows(csv);
+  std::size_t lines = 0;
+  for (std::string line; std::getline(rows, line);) ++lines;
+  // Three seconds of frames at 60 Hz, the platform at 200 Hz: hundreds of rows; a handful
+  // is enough to show it ran (a sanitizer build on a loaded machine is slow).
+  EXPECT_GT(lines, 20u) << log;
 }
 
 // On the local range's DEM (deploy/local-range.toml): the station given the same file

@@ -46,3 +46,16 @@ target_compile_definitions(sortie_motion_test PRIVATE
   SORTIE_BOT_PATH="$<TARGET_FILE:sortie-bot>"
   SORTIE_MOTION_PATH="$<TARGET_FILE:sortie-motion>")
 add_dependencies(sortie_motion_test sortie-server sortie-bot sortie-motion)
+
+# On demand (docs/PERFORMANCE.md): the latency from a trainee's input to the platform's
+# command, through the real server.
+sortie_add_benchmark(sortie_motion_latency SOURCES bench/motion_latency.cc LIBS sortie_motion_loop util)
+if(TARGET sortie_motion_latency)
+  target_compile_definitions(sortie_motion_latency PRIVATE SORTIE_SERVER_PATH="$<TARGET_FILE:sortie-server>")
+  add_dependencies(sortie_motion_latency sortie-server)
+endif()
+# On demand: what one update's parts cost.
+sortie_add_benchmark(sortie_motion_bench SOURCES bench/motion_bench.cc LIBS sortie_motion_loop benchmark::benchmark)
+if(TARGET sortie_motion_bench)
+  target_compile_definitions(sortie_motion_bench PRIVATE SORTIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

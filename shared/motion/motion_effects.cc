@@ -68,8 +68,8 @@ PlatformPose MotionEffects::Step(const EffectsInput& in) {
   double& surge = offset.position_m.x();
   double& heave = offset.position_m.z();
 
-  if (p.buffet) {
-    const double intensity = std::clamp(Finite(in.buffet_intensity), 0.0, 1.0);
+  const double intensity = std::clamp(Finite(in.buffet_intensity), 0.0, 1.0);
+  if (p.buffet && intensity > 0.0) {
     heave += intensity * p.buffet_heave_m * buffet_heave_.Sample(t);
     offset.roll_rad += intensity * p.buffet_roll_rad * buffet_roll_.Sample(t);
   }
@@ -97,8 +97,8 @@ PlatformPose MotionEffects::Step(const EffectsInput& in) {
       if (decay < 1e-3) touchdown_peak_m_ = 0.0;
     }
   }
-  if (p.turbulence) {
-    const double sigma = std::clamp(Finite(in.turbulence_sigma_mps), 0.0, 20.0);
+  const double sigma = std::clamp(Finite(in.turbulence_sigma_mps), 0.0, 20.0);
+  if (p.turbulence && sigma > 0.0) {
     heave += std::min(p.turbulence_heave_m_per_mps * sigma, p.turbulence_max_m) *
              turbulence_heave_.Sample(t);
     offset.roll_rad += p.turbulence_roll_rad_per_mps * sigma * turbulence_roll_.Sample(t);

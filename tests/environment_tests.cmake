@@ -18,10 +18,10 @@ sortie_add_test(wind_test
   LIBS sortie_core)
 
 # DEM loading through GDAL (sortie_dem), against the synthetic DEM in tests/data/terrain
-# (deploy/make-synthetic-dem.sh writes it). The test writes a few rasters of its own
-# through GDAL's API.
+# (deploy/make-synthetic-dem.sh writes it), and orthophotos. The tests write a few
+# rasters of their own through GDAL's API.
 sortie_add_test(dem_loader_test
-  SOURCES shared/environment/dem_loader_test.cc
+  SOURCES shared/environment/dem_loader_test.cc shared/environment/orthophoto_test.cc
   LIBS sortie_dem GDAL::GDAL)
 target_compile_definitions(dem_loader_test PRIVATE
   SORTIE_TERRAIN_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/terrain")

@@ -100,12 +100,13 @@ float CloudPattern(vec2 north_east_m) {
   }
   return sum / 0.9375;
 }
-float CloudCover(vec2 north_east_m) {
+float CloudCoverOf(float pattern) {
   if (cloud_oktas <= 0) return 0.0;
   if (cloud_oktas >= 8) return 1.0;
   float t = kThreshold[cloud_oktas];
-  return smoothstep(t - 0.03, t + 0.03, CloudPattern(north_east_m));
+  return smoothstep(t - 0.03, t + 0.03, pattern);
 }
+float CloudCover(vec2 north_east_m) { return CloudCoverOf(CloudPattern(north_east_m)); }
 )";
 
 }  // namespace sortie::station

@@ -30,8 +30,9 @@ double CloudCoverAt(const CloudDeck& deck, double north_m, double east_m);
 // 40 m (or third, for thin layers), 0 outside the layer.
 double InCloud(const CloudDeck& deck, const math::Vec3& position_ned_m);
 
-// The same pattern in GLSL: `float CloudPattern(vec2 north_east_m)` and
-// `float CloudCover(vec2 north_east_m)` reading `uniform int cloud_oktas`.
+// The same pattern in GLSL: `float CloudPattern(vec2 north_east_m)`,
+// `float CloudCover(vec2 north_east_m)` and `float CloudCoverOf(float pattern)`, the
+// last two reading `uniform int cloud_oktas`.
 extern const char* const kCloudPatternGlsl;
 
 }  // namespace sortie::station

@@ -87,12 +87,22 @@ out vec4 colour;
 uniform float visibility;
 uniform float deck_base_down;  // the deck's base, NED down relative to the camera
 uniform float deck_shade;      // 0 .. 1: how much of the sun the deck takes below it
+uniform sampler2D photo;       // the orthophoto, if photo_on
+uniform int photo_on;
+uniform vec4 photo_area;       // north, east of its corner; 1 / its north and east extents
+uniform vec2 camera_north_east;
 void main() {
   vec3 n = normalize(world_normal);
+  vec3 ground = base;
+  if (photo_on == 1) {
+    vec2 ne = camera_north_east + relative.xy;
+    vec2 uv = vec2((ne.y - photo_area.y) * photo_area.w, (ne.x - photo_area.x) * photo_area.z);
+    if (uv.x >= 0.0 && uv.x <= 1.0 && uv.y >= 0.0 && uv.y <= 1.0) ground = texture(photo, uv).rgb;
+  }
   float day = smoothstep(-0.12, 0.25, -sun.z);
   float direct = relative.z > deck_base_down ? 1.0 - deck_shade : 1.0;
   float light = (0.35 + 0.65 * max(dot(n, sun), 0.0) * day * direct) * (relative.z > deck_base_down ? 1.0 - 0.3 * deck_shade : 1.0);
-  vec3 lit = base * light * mix(0.25, 1.0, day);
+  vec3 lit = ground * light * mix(0.25, 1.0, day);
   float distance = length(relative);
   float clear = exp(-3.0 * distance / visibility);
   colour = vec4(mix(SkyColour(normalize(relative) * vec3(1.0, 1.0, 0.0) + vec3(0.0, 0.0, 0.001)), lit, clear), 1.0);
@@ -122,15 +132,19 @@ uniform float visibility;
 uniform vec3 plane_colour;  // lit from above, or the underside's grey
 void main() {
   vec2 at = camera_north_east + relative.xy;
-  float cover = CloudCover(at);
-  if (cover <= 0.002) discard;
-  // Thicker cells (a higher pattern) are darker underneath and brighter on top.
-  float thick = clamp((CloudPattern(at) - 0.3) * 2.5, 0.0, 1.0);
-  vec3 c = plane_colour * mix(1.05, 0.85, thick * step(0.0, -relative.z) + (1.0 - thick) * step(0.0, relative.z));
+  float pattern = CloudPattern(at);
   float distance = length(relative);
   float clear = exp(-3.0 * distance / visibility);
+  // Where a pixel spans more than the finest cells (far off, at a grazing angle) the
+  // pattern would alias into stripes: there the deck fades to its mean cover.
+  float detail = 1.0 - smoothstep(60.0, 240.0, length(fwidth(at)));
+  float alpha = mix(float(cloud_oktas) / 8.0, CloudCoverOf(pattern), detail);
+  if (alpha <= 0.002) discard;
+  // Thicker cells (a higher pattern) are darker underneath and brighter on top.
+  float thick = clamp((pattern - 0.3) * 2.5, 0.0, 1.0);
+  vec3 c = plane_colour * mix(1.05, 0.85, thick * step(0.0, -relative.z) + (1.0 - thick) * step(0.0, relative.z));
   vec3 hazed = mix(SkyColour(normalize(relative) * vec3(1.0, 1.0, 0.0) + vec3(0.0, 0.0, 0.001)), c, clear);
-  colour = vec4(hazed, cover);
+  colour = vec4(hazed, alpha);
 }
 )";
 
@@ -314,6 +328,7 @@ SceneRenderer::~SceneRenderer() {
   for (auto& [name, parts] : moving_parts_)
     for (MovingPart& p : parts) free(p.buffer);
   if (empty_vao_) glDeleteVertexArrays(1, &empty_vao_);
+  if (photo_texture_) glDeleteTextures(1, &photo_texture_);
   for (GLuint p : {sky_program_, lit_program_, line_program_, cloud_program_})
     if (p) glDeleteProgram(p);
 }
@@ -444,6 +459,29 @@ void SceneRenderer::AddDisplayModel(const std::string& name, const DisplayModel&
   }
 }
 
+void SceneRenderer::SetOrthophoto(const environment::Orthophoto& photo) {
+  assert(photo.rows > 0 && photo.cols > 0 &&
+         photo.rgb.size() == static_cast<std::size_t>(photo.rows) * photo.cols * 3);
+  if (!photo_texture_) glGenTextures(1, &photo_texture_);
+  glBindTexture(GL_TEXTURE_2D, photo_texture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  // Row 0 is the southernmost: texture coordinate v = 0.
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, photo.cols, photo.rows, 0, GL_RGB, GL_UNSIGNED_BYTE,
+               photo.rgb.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  // Trilinear, no anisotropy: llvmpipe's anisotropic filtering costs 20x a frame.
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  // Texel centres at north0 + r spacing: the texture's edge half a texel outside them.
+  photo_area_ = Eigen::Vector4f(static_cast<float>(photo.north0_m - 0.5 * photo.spacing_m),
+                                static_cast<float>(photo.east0_m - 0.5 * photo.spacing_m),
+                                static_cast<float>(1.0 / (photo.rows * photo.spacing_m)),
+                                static_cast<float>(1.0 / (photo.cols * photo.spacing_m)));
+}
+
 void SceneRenderer::AddMesh(const std::string& name, const geometry::TriangleMesh& mesh) {
   const std::vector<Vertex> vertices = FlatShaded(mesh);
   if (const auto moving = moving_parts_.find(name); moving != moving_parts_.end()) {
@@ -512,8 +550,21 @@ void SceneRenderer::Draw(const SceneFrame& frame, int width, int height) {
                                std::round(cam.position_ned_m.y() / flat_spacing_m_) * flat_spacing_m_ - half,
                                -flat_height_m_);
   }
+  // The ground takes the orthophoto's colours where it has one.
+  glUniform1i(glGetUniformLocation(lit_program_, "photo"), 0);
+  glUniform4f(glGetUniformLocation(lit_program_, "photo_area"), photo_area_.x(), photo_area_.y(),
+              photo_area_.z(), photo_area_.w());
+  glUniform2f(glGetUniformLocation(lit_program_, "camera_north_east"),
+              static_cast<float>(cam.position_ned_m.x()),
+              static_cast<float>(cam.position_ned_m.y()));
+  if (photo_texture_) {
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, photo_texture_);
+    glUniform1i(glGetUniformLocation(lit_program_, "photo_on"), 1);
+  }
   DrawLit(terrain_, view_projection, cam.position_ned_m, ground_origin, math::Quat::Identity(),
           {1.0f, 1.0f, 1.0f}, true);
+  glUniform1i(glGetUniformLocation(lit_program_, "photo_on"), 0);
   if (runways_.count > 0) {
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(-2.0f, -2.0f);

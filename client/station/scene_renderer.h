@@ -26,6 +26,7 @@
 #include "client/station/cloud_deck.h"
 #include "client/station/display_model.h"
 #include "shared/common/error.h"
+#include "shared/environment/dem/orthophoto.h"
 #include "shared/environment/terrain.h"
 #include "shared/geometry/mesh.h"
 
@@ -73,6 +74,12 @@ class SceneRenderer {
   void AddDisplayModel(const std::string& name, const DisplayModel& model);
   bool HasMesh(const std::string& name) const { return meshes_.count(name) != 0; }
 
+  // Drapes an orthophoto over the terrain (range coordinates): where it covers the
+  // ground, its colours replace the procedural ones (lit the same). A second call
+  // replaces the first.
+  void SetOrthophoto(const environment::Orthophoto& photo);
+  bool HasOrthophoto() const { return photo_texture_ != 0; }
+
   // Draws the frame into the current framebuffer of `width` x `height` pixels.
   void Draw(const SceneFrame& frame, int width, int height);
 
@@ -103,6 +110,9 @@ class SceneRenderer {
     math::Vec3 axis_body = math::Vec3::UnitY();
   };
   std::map<std::string, std::vector<MovingPart>> moving_parts_;
+  GLuint photo_texture_ = 0;
+  // The texture's extent: its first texel's corner (north, east) and 1 / its size (m).
+  Eigen::Vector4f photo_area_ = Eigen::Vector4f::Zero();
 };
 
 }  // namespace sortie::station

@@ -34,6 +34,9 @@ struct RangeTerrainConfig {
   DemOptions dem_options;
   std::vector<RunwaySpec> runways;
   std::string name;  // shown to the stations; empty: "flat" or the DEM's file name
+  // An aerial image the stations drape over the terrain (LoadOrthophoto, dem/
+  // orthophoto.h); empty: their procedural ground colours. The server does not read it.
+  std::filesystem::path orthophoto;
 };
 
 struct RangeEnvironmentConfig {

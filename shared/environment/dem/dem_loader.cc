@@ -1,14 +1,12 @@
 #include "shared/environment/dem/dem_loader.h"
 
-#include <cpl_error.h>
-#include <gdal.h>
-#include <ogr_srs_api.h>
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string_view>
 #include <system_error>
+
+#include "shared/environment/dem/detail/gdal_handles.h"
 
 namespace sortie::environment {
 namespace {
@@ -16,41 +14,11 @@ namespace {
 constexpr int kLatticeStep = 16;  // samples between exactly transformed lattice nodes
 constexpr double kMaxSamples = 64.0 * 1024 * 1024;
 
-// GDAL reports errors through a per-thread handler; keep them off stderr while we load
-// and read the last one into our own message.
-class QuietGdalErrors {
- public:
-  QuietGdalErrors() {
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    CPLErrorReset();
-  }
-  ~QuietGdalErrors() { CPLPopErrorHandler(); }
-  QuietGdalErrors(const QuietGdalErrors&) = delete;
-  QuietGdalErrors& operator=(const QuietGdalErrors&) = delete;
-};
-
-std::string LastGdalMessage() {
-  const char* message = CPLGetLastErrorMsg();
-  return message != nullptr && *message != '\0' ? std::string(message)
-                                                : std::string("no detail from GDAL");
-}
-
-struct DatasetCloser {
-  void operator()(void* ds) const { GDALClose(ds); }
-};
-struct SrsReleaser {
-  void operator()(void* srs) const {
-    OSRDestroySpatialReference(static_cast<OGRSpatialReferenceH>(srs));
-  }
-};
-struct TransformReleaser {
-  void operator()(void* ct) const {
-    OCTDestroyCoordinateTransformation(static_cast<OGRCoordinateTransformationH>(ct));
-  }
-};
-using Dataset = std::unique_ptr<void, DatasetCloser>;
-using Srs = std::unique_ptr<void, SrsReleaser>;
-using Transform = std::unique_ptr<void, TransformReleaser>;
+using detail::Dataset;
+using detail::LastGdalMessage;
+using detail::QuietGdalErrors;
+using detail::Srs;
+using detail::Transform;
 
 // Metres per vertical unit of the band, or 0 if the unit is not one we know.
 double MetresPerUnit(std::string_view unit) {

@@ -72,13 +72,14 @@ std::expected<void, Error> ReadRangeTable(const toml::table& range, const std::s
   const auto check = [](std::expected<void, Error> r) { return r; };
   if (auto r = CheckKeys(range, file, "[range]",
                          {"dem", "name", "grid_spacing_m", "radius_m", "no_data_height_m",
-                          "allow_partial_coverage", "runway", "weather"});
+                          "allow_partial_coverage", "runway", "weather", "orthophoto"});
       !r)
     return r;
   RangeTerrainConfig& terrain = out.terrain;
-  std::string dem;
+  std::string dem, orthophoto;
   for (auto r :
-       {check(Read(range, file, "dem", dem)), check(Read(range, file, "name", terrain.name)),
+       {check(Read(range, file, "dem", dem)), check(Read(range, file, "orthophoto", orthophoto)),
+        check(Read(range, file, "name", terrain.name)),
         check(Read(range, file, "grid_spacing_m", terrain.dem_options.grid_spacing_m)),
         check(Read(range, file, "radius_m", terrain.dem_options.radius_m)),
         check(Read(range, file, "no_data_height_m", terrain.dem_options.no_data_height_m))})
@@ -95,6 +96,11 @@ std::expected<void, Error> ReadRangeTable(const toml::table& range, const std::s
     const std::filesystem::path dem_path(dem);
     terrain.dem =
         dem_path.is_absolute() ? dem_path : std::filesystem::path(file).parent_path() / dem_path;
+  }
+  if (!orthophoto.empty()) {
+    const std::filesystem::path path(orthophoto);
+    terrain.orthophoto =
+        path.is_absolute() ? path : std::filesystem::path(file).parent_path() / path;
   }
   if (const toml::node* runways = range.get("runway")) {
     const toml::array* list = runways->as_array();

@@ -6,7 +6,8 @@
 // above its tops, a fog inside, and covers more of the sky with more oktas. And the
 // sun's position against the solstice and equinox geometry. The F-16's elevator turns
 // its stabilators and nothing ahead of the tail; the display models' parts turn by
-// their effectors (the F-16's differential tail and flaperons, the C172's ailerons).
+// their effectors (the F-16's differential tail and flaperons, the C172's ailerons). An
+// orthophoto's red patch is drawn where the image puts it.
 #include <gtest/gtest.h>
 #include <imgui.h>
 
@@ -359,6 +360,59 @@ TEST_F(RenderTest, TheElevatorMovesOnlyTheTail) {
       }
   EXPECT_GT(changed, 200) << "the stabilators turned";
   EXPECT_EQ(ahead, 0) << "nothing ahead of the tail changed";
+}
+
+TEST_F(RenderTest, AnOrthophotoIsDrapedWhereItLies) {
+  // A 2 km square image about the origin, 10 m texels: blue with a red patch 400..600 m
+  // north and 100 m either side of the centre line; the ground beyond it keeps its
+  // procedural grass.
+  environment::Orthophoto photo;
+  photo.north0_m = photo.east0_m = -1000.0;
+  photo.spacing_m = 10.0;
+  photo.rows = photo.cols = 201;
+  photo.rgb.resize(201 * 201 * 3);
+  for (int r = 0; r < 201; ++r)
+    for (int c = 0; c < 201; ++c) {
+      const double north = -1000.0 + 10.0 * r, east = -1000.0 + 10.0 * c;
+      const bool red = north >= 400.0 && north <= 600.0 && std::abs(east) <= 100.0;
+      std::uint8_t* t = photo.rgb.data() + (static_cast<std::size_t>(r) * 201 + c) * 3;
+      t[0] = red ? 230 : 50;
+      t[1] = red ? 20 : 60;
+      t[2] = red ? 20 : 170;
+    }
+  auto draped = SceneRenderer::Create(*terrain_);
+  ASSERT_TRUE(draped) << draped.error().message;
+  (*draped)->SetOrthophoto(photo);
+  EXPECT_TRUE((*draped)->HasOrthophoto());
+  // Looking straight down from 800 m over 800 m north: the view spans about 340..1260 m
+  // north, the image's northern edge (1005 m) across it.
+  SceneFrame f;
+  f.camera.position_ned_m = math::Vec3(800.0, 0.0, -800.0);
+  f.camera.q_ned_from_camera = math::QuatFromEuler({0.0, -89.9 * kDeg, 0.0});
+  f.camera.vertical_fov_rad = 60.0 * kDeg;
+  f.sun_ned = math::Vec3(0.3, 0.2, -0.9).normalized();
+  (*draped)->Draw(f, kWidth, kHeight);
+  overlay_->Frame();
+  overlay_->Render();
+  const auto with = window_->ReadPixels();
+  window_->Swap();
+  KeepPicture("orthophoto", with);
+  const auto without = Render(f);
+  const auto at = [&](const std::vector<std::uint8_t>& p, double north, double east) {
+    const auto xy = ProjectDirection(
+        f.camera, math::Vec3(north, east, 0.0) - f.camera.position_ned_m, kWidth, kHeight);
+    EXPECT_TRUE(xy) << north << ", " << east;
+    return Pixel(p, static_cast<int>(xy->x()), static_cast<int>(xy->y()));
+  };
+  const std::uint8_t* patch = at(with, 500.0, 0.0);
+  EXPECT_GT(patch[0], patch[1] + 80) << "the red patch where it lies";
+  EXPECT_GT(patch[0], patch[2] + 80);
+  const std::uint8_t* water = at(with, 500.0, 300.0);
+  EXPECT_GT(water[2], water[0] + 50) << "the image's blue beside it";
+  const std::uint8_t* beyond = at(with, 1150.0, 0.0);
+  EXPECT_GT(beyond[1], beyond[2]) << "the procedural grass beyond the image";
+  const std::uint8_t* plain = at(without, 500.0, 0.0);
+  EXPECT_LT(plain[0], plain[1]) << "and grass there without the image";
 }
 
 TEST(DisplayModel, PartsTurnByTheirEffectorsWithTheF16sDifferentialTail) {

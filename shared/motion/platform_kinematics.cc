@@ -136,7 +136,18 @@ PlatformPose ReachablePose(const PlatformGeometry& geometry, const PlatformPose&
   if (!IsFinite(wanted)) return PlatformPose{};
   if (IsReachable(geometry, wanted)) return wanted;
   assert(IsReachable(geometry, PlatformPose{}) && "Validate(geometry) first");
+  // The first unreachable step along the line, then bisection within it: a rotary
+  // platform's reachable part of a line can have gaps, and a bisection over the whole
+  // line could land beyond one, making the pose jump as the wanted one moves.
   double lo = 0.0, hi = 1.0;  // Scaled(wanted, lo) reachable, Scaled(wanted, hi) not
+  for (int k = 1; k < kReachableScanSteps; ++k) {
+    const double t = static_cast<double>(k) / kReachableScanSteps;
+    if (!IsReachable(geometry, Scaled(wanted, t))) {
+      hi = t;
+      break;
+    }
+    lo = t;
+  }
   for (int i = 0; i < kReachableBisectionIterations; ++i) {
     const double mid = 0.5 * (lo + hi);
     if (IsReachable(geometry, Scaled(wanted, mid)))

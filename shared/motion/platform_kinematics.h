@@ -49,16 +49,16 @@ inline bool IsReachable(const PlatformGeometry& geometry, const PlatformPose& po
   return Solve(geometry, pose).has_value();
 }
 
-// ReachablePose's bisection: each iteration halves the bracket on t, so the answer is
-// within 2^-32 ≈ 2.3e-10 of a boundary of the reachable part of the line.
-inline constexpr int kReachableBisectionIterations = 32;
-
+// ReachablePose's search: the line from neutral is first walked in kReachableScanSteps
+// steps to the first unreachable one, then that step is bisected: 16 * 2^28 = 2^32, so
+// the answer is within 2^-32 (about 2.3e-10) of the first boundary met on the line (a
+// gap in the reachable part narrower than a step may be stepped over).
+inline constexpr int kReachableScanSteps = 16;
+inline constexpr int kReachableBisectionIterations = 28;
 // `wanted` itself if reachable; otherwise Scaled(wanted, t) for the t in [0, 1) found by
-// bisection (kReachableBisectionIterations) between t = 0 (neutral, reachable) and t = 1
-// (not): reachable, with t + 2^-32 not. Where the reachable part of the line is one
-// interval from neutral (the usual case near neutral) that is the furthest reachable
-// pose on the line. A non-finite `wanted` gives neutral. The DOFs the platform lacks
-// are scaled along with the others and ignored by Solve().
+// the search above: reachable, the first boundary from neutral met on the line, so the
+// pose moves continuously as `wanted` does. A non-finite `wanted` gives neutral. The
+// DOFs the platform lacks are scaled along with the others and ignored by Solve().
 // Pre: Validate(geometry) succeeded (so neutral is reachable).
 PlatformPose ReachablePose(const PlatformGeometry& geometry, const PlatformPose& wanted);
 

@@ -26,6 +26,8 @@
 #include "client/motion/motion_feed.h"
 #include "client/motion/motion_loop.h"
 #include "client/motion/platform_config.h"
+#include "tests/support/motion_platforms.h"
+#include "tests/support/running_session.h"
 #include "tests/support/server_process.h"
 
 namespace {
@@ -58,29 +60,23 @@ int main(int argc, char** argv) {
   }
 
   // A running session at the snapshot rate, a trainee flying in it.
-  boost::asio::io_context io;
-  link::Link instructor(io);
-  if (!instructor.Connect(server->Host(), server->Port()) ||
-      !instructor.Hello({v1::ROLE_INSTRUCTOR, server->Token(), "latency", ""}))
-    return 1;
   v1::CreateSession create;
   create.set_name("latency");
   create.set_join_code("1357");
   create.set_spawn_altitude_m(1500.0);
   create.set_snapshot_rate_hz(snapshot_rate);
-  auto info = instructor.CreateSession(create);
-  if (!info) return 1;
-  v1::InstructorCommand start;
-  start.set_session_id(info->session_id());
-  start.mutable_start();
-  if (!instructor.Command(start)) return 1;
-
+  auto session = testing::StartRunningSession(*server, create);
+  if (!session) {
+    std::fprintf(stderr, "sortie_motion_latency: %s\n", session.error().c_str());
+    return 1;
+  }
+  boost::asio::io_context io;
   link::Link trainee(io);
   if (!trainee.Connect(server->Host(), server->Port()) ||
       !trainee.Hello({v1::ROLE_TRAINEE, "", "latency", ""}))
     return 1;
   v1::JoinSession join;
-  join.set_session_id(info->session_id());
+  join.set_session_id(*session);
   join.set_join_code("1357");
   join.set_callsign("LAT");
   if (!trainee.JoinSession(join)) return 1;
@@ -93,17 +89,7 @@ int main(int argc, char** argv) {
   ::tcgetattr(master, &raw);
   ::cfmakeraw(&raw);
   ::tcsetattr(master, TCSANOW, &raw);
-  std::string text = R"([platform]
-kind = "3rps"
-base_radius_mm = 150.0
-platform_radius_mm = 100.0
-neutral_height_mm = 167.7
-[platform.actuator]
-min_mm = 150.0
-max_mm = 200.0
-max_speed_mm_s = 50.0
-max_accel_mm_s2 = 500.0
-[output]
+  std::string text = std::string(testing::k3RpsPlatformTable) + R"([output]
 kind = "serial"
 format = "smc3"
 device = ")" + std::string(name) +
@@ -138,7 +124,7 @@ device = ")" + std::string(name) +
   if (auto started = loop.Start(); !started) return 1;
   link::SessionLinkOptions observer;
   observer.server = link::Endpoint{server->Host(), server->Port()};
-  observer.session_id = info->session_id();
+  observer.session_id = *session;
   observer.join_code = "1357";
   observer.observer = true;
   observer.client_name = "latency-motion";

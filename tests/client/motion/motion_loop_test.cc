@@ -21,6 +21,7 @@
 #include "client/motion/csv_sink.h"
 #include "shared/motion/platform_kinematics.h"
 #include "shared/wire/entity_codec.h"
+#include "tests/support/motion_platforms.h"
 
 namespace sortie::motion {
 namespace {
@@ -31,18 +32,7 @@ double NowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-constexpr char kPlatform[] = R"(
-[platform]
-kind = "3rps"
-base_radius_mm = 150.0
-platform_radius_mm = 100.0
-neutral_height_mm = 167.7
-[platform.actuator]
-min_mm = 150.0
-max_mm = 200.0
-max_speed_mm_s = 50.0
-max_accel_mm_s2 = 500.0
-[safety]
+const std::string kPlatform = std::string(testing::k3RpsPlatformTable) + R"([safety]
 home_time_s = 0.3
 engage_time_s = 0.5
 ease_time_s = 0.5

@@ -9,23 +9,14 @@
 #include <filesystem>
 #include <numbers>
 
+#include "tests/support/motion_platforms.h"
+
 namespace sortie::motion {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-const std::string kPlatform = R"(
-[platform]
-kind = "3rps"
-base_radius_mm = 150.0
-platform_radius_mm = 100.0
-neutral_height_mm = 167.7
-[platform.actuator]
-min_mm = 150.0
-max_mm = 200.0
-max_speed_mm_s = 50.0
-max_accel_mm_s2 = 500.0
-)";
+const std::string kPlatform = testing::k3RpsPlatformTable;
 const std::string kOutput = "[output]\nkind = \"csv\"\npath = \"motion.csv\"\n";
 
 TEST(PlatformConfigTest, DefaultsUnitsAndTheGeometrysDegreesOfFreedom) {
@@ -59,7 +50,7 @@ void ExpectError(const std::string& text, const std::string& part) {
 TEST(PlatformConfigTest, MistakesAreErrorsNamingTheFileAndLine) {
   ExpectError(kPlatform + kOutput + "[washing]\ngain = 1\n", "unknown key 'washing'");
   ExpectError(kPlatform + kOutput + "[washout]\ntilt_rate_deg_s = 3\n",
-              "p.toml:16: unknown key 'tilt_rate_deg_s'");
+              "p.toml:15: unknown key 'tilt_rate_deg_s'");
   ExpectError(kPlatform + kOutput + "[washout]\ntilt_gain = \"high\"\n",
               "'tilt_gain' has the wrong type");
   ExpectError(kPlatform + kOutput + "[washout]\ntilt_rate_limit_deg_s = 30\n",

@@ -21,7 +21,8 @@
 #include <thread>
 #include <vector>
 
-#include "client/link/link.h"
+#include "tests/support/motion_platforms.h"
+#include "tests/support/running_session.h"
 #include "tests/support/server_process.h"
 
 namespace sortie::motion {
@@ -101,17 +102,7 @@ class Smc3Reader {
   std::thread thread_;
 };
 
-const char kPlatform[] = R"([platform]
-kind = "3rps"
-base_radius_mm = 150.0
-platform_radius_mm = 100.0
-neutral_height_mm = 167.7
-[platform.actuator]
-min_mm = 150.0
-max_mm = 200.0
-max_speed_mm_s = 50.0
-max_accel_mm_s2 = 500.0
-[washout]
+const std::string kPlatform = std::string(testing::k3RpsPlatformTable) + R"([washout]
 rotation_gain = [1.0, 1.0, 1.0]
 [safety]
 home_time_s = 0.5
@@ -130,21 +121,14 @@ class SortieMotionTest : public ::testing::Test {
     auto server = ServerProcess::Start({SORTIE_SERVER_PATH, dir_, "", {}});
     ASSERT_TRUE(server) << server.error();
     server_.emplace(std::move(*server));
-    link::Link instructor(io_);
-    ASSERT_TRUE(instructor.Connect(server_->Host(), server_->Port()));
-    ASSERT_TRUE(instructor.Hello({v1::ROLE_INSTRUCTOR, server_->Token(), "motion-test", ""}));
     v1::CreateSession create;
     create.set_name("motion");
     create.set_join_code("2468");
     create.set_spawn_altitude_m(800.0);
     create.set_snapshot_rate_hz(100);
-    auto info = instructor.CreateSession(create);
-    ASSERT_TRUE(info) << info.error().message;
-    session_ = info->session_id();
-    v1::InstructorCommand start;
-    start.set_session_id(session_);
-    start.mutable_start();
-    ASSERT_TRUE(instructor.Command(start));
+    auto session = sortie::testing::StartRunningSession(*server_, create);
+    ASSERT_TRUE(session) << session.error();
+    session_ = *session;
     // A bot flying random manoeuvres: something to cue.
     auto bot = ChildProcess::Start(
         {SORTIE_BOT_PATH, "--server", server_->Address(), "--session", std::to_string(session_),
@@ -208,7 +192,6 @@ class SortieMotionTest : public ::testing::Test {
   }
 
   std::filesystem::path dir_;
-  boost::asio::io_context io_;
   std::optional<ServerProcess> server_;
   std::optional<ChildProcess> bot_;
   std::uint32_t session_ = 0;

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "client/link/link.h"
+#include "tests/support/running_session.h"
 #include "tests/support/server_process.h"
 
 namespace sortie::station {
@@ -30,21 +31,14 @@ class StationTest : public ::testing::Test {
     auto server = ServerProcess::Start({SORTIE_SERVER_PATH, dir_, "", {}});
     ASSERT_TRUE(server) << server.error();
     server_.emplace(std::move(*server));
-    // A running session with targets, joined by the bots and the station.
-    link::Link instructor(io_);
-    ASSERT_TRUE(instructor.Connect(server_->Host(), server_->Port()));
-    ASSERT_TRUE(instructor.Hello({v1::ROLE_INSTRUCTOR, server_->Token(), "station-test", ""}));
+    // A running session, joined by the bots and the station.
     v1::CreateSession create;
     create.set_name("station");
     create.set_join_code("4321");
     create.set_spawn_altitude_m(600.0);
-    auto info = instructor.CreateSession(create);
-    ASSERT_TRUE(info) << info.error().message;
-    session_ = info->session_id();
-    v1::InstructorCommand start;
-    start.set_session_id(session_);
-    start.mutable_start();
-    ASSERT_TRUE(instructor.Command(start));
+    auto session = sortie::testing::StartRunningSession(*server_, create);
+    ASSERT_TRUE(session) << session.error();
+    session_ = *session;
   }
   void TearDown() override {
     if (!server_ || !server_->Running()) return;

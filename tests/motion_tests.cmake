@@ -32,7 +32,7 @@ sortie_add_test(motion_driver_test
 # network; the real CSV sink).
 sortie_add_test(motion_loop_test
   SOURCES client/motion/motion_loop_test.cc client/motion/platform_config_test.cc
-  LIBS sortie_motion_loop)
+  LIBS sortie_motion_loop util)
 target_compile_definitions(motion_loop_test PRIVATE SORTIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # sortie-motion against the real sortie-server with a bot: SMC3 frames into a

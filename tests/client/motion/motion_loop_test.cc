@@ -6,7 +6,10 @@
 // Waits are bounded (the loop runs on its own clock; a bound only ends a broken test).
 #include "client/motion/motion_loop.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <pty.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -261,6 +264,48 @@ TEST_F(MotionLoopTest, AbsurdAndMalformedSamplesNeverTakeACommandOutsideTheLimit
   const auto frames = Frames();
   ExpectWithinLimits(frames);
   for (const WrittenFrame& f : frames) ASSERT_TRUE(IsFinite(f.frame.sent));
+}
+
+// A serial controller that vanishes mid-run (its pseudo-terminal's master closed): the
+// output reports broken, the loop parks for a device error, keeps updating and tries to
+// reopen it every second, and never stops.
+TEST(MotionLoopDeviceTest, AVanishedSerialDeviceParksTheLoopWhichKeepsTryingIt) {
+  int master = -1, slave = -1;
+  char name[128];
+  ASSERT_EQ(::openpty(&master, &slave, name, nullptr, nullptr), 0);
+  ::fcntl(master, F_SETFL, ::fcntl(master, F_GETFL) | O_NONBLOCK);
+  auto config =
+      ParseMotionConfig(std::string(testing::k3RpsPlatformTable) +
+                            "[safety]\nhome_time_s = 0.1\n[output]\nkind = \"serial\"\nformat = "
+                            "\"smc3\"\ndevice = \"" +
+                            std::string(name) + "\"\n",
+                        "serial-platform.toml");
+  ASSERT_TRUE(config) << config.error().message;
+  MotionFeed feed(FollowTarget{.own = true, .callsign = ""});
+  MotionLoop loop(*config, feed, MakeSink(config->output));
+  ASSERT_TRUE(loop.Start());
+  // Frames arrive on the master.
+  char buffer[256];
+  bool read_some = false;
+  for (int i = 0; i < 2000 && !read_some; ++i) {
+    read_some = ::read(master, buffer, sizeof buffer) > 0;
+    if (!read_some) std::this_thread::sleep_for(5ms);
+  }
+  ASSERT_TRUE(read_some);
+  ::close(master);
+  ::close(slave);
+  bool parked = false;
+  for (int i = 0; i < 2000 && !parked; ++i) {
+    parked = loop.Reason() == ParkReason::kDeviceError && loop.Stats().reopen_attempts > 0;
+    if (!parked) std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_TRUE(parked) << ToString(loop.Reason());
+  EXPECT_TRUE(loop.Running());
+  const auto before = loop.Stats().updates;
+  std::this_thread::sleep_for(100ms);
+  EXPECT_GT(loop.Stats().updates, before);  // still updating
+  loop.Shutdown();
+  EXPECT_FALSE(loop.Running());
 }
 
 TEST_F(MotionLoopTest, ShutdownEasesToNeutralAndTheCsvHoldsTheRun) {

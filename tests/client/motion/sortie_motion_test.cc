@@ -242,7 +242,7 @@ TEST_F(SortieMotionTest, FollowsABotParksWhenTheServerStopsOrDiesAndStopsAtNeutr
   EXPECT_EQ(reader.Last(), neutral);
   EXPECT_NE(log.find("following BOT-1"), std::string::npos) << log;
   EXPECT_NE(log.find("to neutral: snapshots missing"), std::string::npos) << log;
-  EXPECT_NE(log.find("to neutral: connection lost"), std::string::npos) << log;
+  EXPECT_NE(log.find("to neutral: no connection to the server"), std::string::npos) << log;
   EXPECT_NE(log.find("stopped at neutral"), std::string::npos) << log;
 }
 

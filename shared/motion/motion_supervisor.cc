@@ -32,7 +32,7 @@ const char* ToString(ParkReason reason) {
     case ParkReason::kDeviceError:
       return "output device error";
     case ParkReason::kConnectionLost:
-      return "connection lost";
+      return "no connection to the server";
     case ParkReason::kNotFollowing:
       return "aircraft not in the session";
     case ParkReason::kSnapshotsMissing:

@@ -9,14 +9,18 @@ namespace {
 
 // The pattern's quantiles: the value above which 1/8, 2/8, ... 7/8 of the range lies
 // (measured over 200,000 random points of the pattern below).
-constexpr double kThreshold[8] = {2.0, 0.6588, 0.5967, 0.5477, 0.5016, 0.4559, 0.4062, 0.3441};
+constexpr double kThreshold[8] = {2.0, 0.6498, 0.5853, 0.5331, 0.4853, 0.4373, 0.3873, 0.3289};
 constexpr double kEdge = 0.03;  // the soft edge of a cloud, in pattern units
 
-// A lattice value in 0..1 from an integer hash (the same bits as the shader's uint
-// arithmetic: negative cells convert with their bit pattern).
-double Lattice(std::int32_t x, std::int32_t y) {
-  std::uint32_t h =
-      static_cast<std::uint32_t>(x) * 0x8da6b343u + static_cast<std::uint32_t>(y) * 0xd8163841u;
+// A lattice value in 0..1 from an integer hash of the cell, wrapped to the tile (the
+// octave's kCloudTileCells << octave cells).
+double Lattice(std::int64_t x, std::int64_t y, int octave) {
+  const std::int64_t period = static_cast<std::int64_t>(kCloudTileCells) << octave;
+  const auto wrap = [period](std::int64_t v) {
+    return static_cast<std::uint32_t>(((v % period) + period) % period);
+  };
+  std::uint32_t h = wrap(x) * 0x8da6b343u + wrap(y) * 0xd8163841u +
+                    static_cast<std::uint32_t>(octave) * 0x52b1f1a7u;
   h ^= h >> 15;
   h *= 0x2c1b3c6du;
   h ^= h >> 12;
@@ -25,13 +29,13 @@ double Lattice(std::int32_t x, std::int32_t y) {
   return static_cast<double>(h >> 8) / 16777216.0;
 }
 
-double ValueNoise(double x, double y) {
+double ValueNoise(double x, double y, int octave) {
   const double ix = std::floor(x), iy = std::floor(y);
   const double fx = x - ix, fy = y - iy;
   const double ux = fx * fx * (3.0 - 2.0 * fx), uy = fy * fy * (3.0 - 2.0 * fy);
-  const auto i = static_cast<std::int32_t>(ix), j = static_cast<std::int32_t>(iy);
-  const double a = Lattice(i, j), b = Lattice(i + 1, j), c = Lattice(i, j + 1),
-               d = Lattice(i + 1, j + 1);
+  const auto i = static_cast<std::int64_t>(ix), j = static_cast<std::int64_t>(iy);
+  const double a = Lattice(i, j, octave), b = Lattice(i + 1, j, octave),
+               c = Lattice(i, j + 1, octave), d = Lattice(i + 1, j + 1, octave);
   return (a + (b - a) * ux) * (1.0 - uy) + (c + (d - c) * ux) * uy;
 }
 
@@ -46,18 +50,24 @@ double CloudPattern(double north_m, double east_m) {
   const double x = north_m / kCloudCellM, y = east_m / kCloudCellM;
   double sum = 0.0, amplitude = 0.5, frequency = 1.0;
   for (int octave = 0; octave < 4; ++octave) {
-    sum += amplitude * ValueNoise(x * frequency + octave * 17.31, y * frequency - octave * 9.17);
+    sum += amplitude * ValueNoise(x * frequency, y * frequency, octave);
     amplitude *= 0.5;
-    frequency *= 2.03;
+    frequency *= 2.0;
   }
   return sum / 0.9375;
+}
+
+double CloudCoverOf(int coverage_oktas, double pattern) {
+  if (coverage_oktas <= 0) return 0.0;
+  if (coverage_oktas >= 8) return 1.0;
+  const double t = kThreshold[coverage_oktas];
+  return SmoothStep(t - kEdge, t + kEdge, pattern);
 }
 
 double CloudCoverAt(const CloudDeck& deck, double north_m, double east_m) {
   if (deck.coverage_oktas <= 0) return 0.0;
   if (deck.coverage_oktas >= 8) return 1.0;
-  const double t = kThreshold[deck.coverage_oktas];
-  return SmoothStep(t - kEdge, t + kEdge, CloudPattern(north_m, east_m));
+  return CloudCoverOf(deck.coverage_oktas, CloudPattern(north_m, east_m));
 }
 
 double InCloud(const CloudDeck& deck, const math::Vec3& p) {
@@ -70,36 +80,22 @@ double InCloud(const CloudDeck& deck, const math::Vec3& p) {
   return depth * CloudCoverAt(deck, p.x(), p.y());
 }
 
+std::vector<std::uint8_t> CloudPatternTile(int size) {
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(size) * size);
+  const double texel_m = kCloudTileM / size;
+  for (int r = 0; r < size; ++r)
+    for (int c = 0; c < size; ++c)
+      out[static_cast<std::size_t>(r) * size + c] = static_cast<std::uint8_t>(std::lround(
+          255.0 * std::clamp(CloudPattern((r + 0.5) * texel_m, (c + 0.5) * texel_m), 0.0, 1.0)));
+  return out;
+}
+
 const char* const kCloudPatternGlsl = R"(
 uniform int cloud_oktas;
-const float kThreshold[8] = float[8](2.0, 0.6588, 0.5967, 0.5477, 0.5016, 0.4559, 0.4062, 0.3441);
-float Lattice(int x, int y) {
-  uint h = uint(x) * 0x8da6b343u + uint(y) * 0xd8163841u;
-  h ^= h >> 15u;
-  h *= 0x2c1b3c6du;
-  h ^= h >> 12u;
-  h *= 0x297a2d39u;
-  h ^= h >> 15u;
-  return float(h >> 8u) / 16777216.0;
-}
-float ValueNoise(vec2 p) {
-  vec2 i = floor(p);
-  vec2 f = p - i;
-  vec2 u = f * f * (3.0 - 2.0 * f);
-  int x = int(i.x), y = int(i.y);
-  float a = Lattice(x, y), b = Lattice(x + 1, y), c = Lattice(x, y + 1), d = Lattice(x + 1, y + 1);
-  return mix(mix(a, b, u.x), mix(c, d, u.x), u.y);
-}
-float CloudPattern(vec2 north_east_m) {
-  vec2 p = north_east_m / 1800.0;
-  float sum = 0.0, amplitude = 0.5, frequency = 1.0;
-  for (int octave = 0; octave < 4; ++octave) {
-    sum += amplitude * ValueNoise(p * frequency + vec2(float(octave) * 17.31, -float(octave) * 9.17));
-    amplitude *= 0.5;
-    frequency *= 2.03;
-  }
-  return sum / 0.9375;
-}
+uniform sampler2D cloud_tile;  // CloudPatternTile: s east, t north, repeating
+uniform float cloud_tile_m;
+const float kThreshold[8] = float[8](2.0, 0.6498, 0.5853, 0.5331, 0.4853, 0.4373, 0.3873, 0.3289);
+float CloudPattern(vec2 north_east_m) { return texture(cloud_tile, north_east_m.yx / cloud_tile_m).r; }
 float CloudCoverOf(float pattern) {
   if (cloud_oktas <= 0) return 0.0;
   if (cloud_oktas >= 8) return 1.0;

@@ -130,6 +130,7 @@ out vec4 colour;
 uniform vec2 camera_north_east;
 uniform float visibility;
 uniform vec3 plane_colour;  // lit from above, or the underside's grey
+uniform vec3 deck_haze;     // SkyColour of a level ray, without the sun's glow (DeckAir)
 void main() {
   vec2 at = camera_north_east + relative.xy;
   float pattern = CloudPattern(at);
@@ -143,7 +144,9 @@ void main() {
   // Thicker cells (a higher pattern) are darker underneath and brighter on top.
   float thick = clamp((pattern - 0.3) * 2.5, 0.0, 1.0);
   vec3 c = plane_colour * mix(1.05, 0.85, thick * step(0.0, -relative.z) + (1.0 - thick) * step(0.0, relative.z));
-  vec3 hazed = mix(SkyColour(normalize(relative) * vec3(1.0, 1.0, 0.0) + vec3(0.0, 0.0, 0.001)), c, clear);
+  // The haze's colour level with the camera, without the sun's glow (the deck's cost
+  // on llvmpipe is per pixel: SkyColour's powers here would add a third).
+  vec3 hazed = mix(deck_haze, c, clear);
   colour = vec4(hazed, alpha);
 }
 )";
@@ -235,6 +238,7 @@ struct DeckAir {
   float deck_above = 0.0f, deck_below = 0.0f, fog = 0.0f;
   float deck_base_down = 1e9f, deck_shade = 0.0f;
   float visibility_m = 25000.0f;
+  Eigen::Vector3f haze{0.64f, 0.66f, 0.62f};  // kSkyColour's level ray, without the sun's glow
   Eigen::Vector3f underside{0.7f, 0.7f, 0.7f}, topside{1.0f, 1.0f, 1.0f},
       deck_colour{0.7f, 0.7f, 0.7f}, fog_colour{0.8f, 0.8f, 0.8f};
 };
@@ -268,6 +272,16 @@ DeckAir AirOf(const SceneFrame& frame) {
     visibility = 1.0 / (1.0 / visibility + air.fog / kInCloudVisibilityM);
   }
   air.visibility_m = static_cast<float>(visibility);
+  // kSkyColour for the level ray everything fades into (its haze branch: the lit shader
+  // nudges the ray 0.001 down), without the glow.
+  const Eigen::Vector3f haze(0.64f, 0.66f, 0.62f), night(0.05f, 0.06f, 0.12f),
+      dawn(0.85f, 0.45f, 0.25f);
+  const float day = static_cast<float>(SmoothStep(-0.12, 0.25, sun_up));
+  const Eigen::Vector3f dusk =
+      0.7f * (night + (dawn - night) * static_cast<float>(SmoothStep(-0.12, 0.0, sun_up)));
+  air.haze = dusk + (haze - dusk) * day;
+  air.haze += (air.deck_colour - air.haze) * air.deck_below;
+  air.haze += (air.fog_colour - air.haze) * air.fog;
   return air;
 }
 
@@ -329,6 +343,7 @@ SceneRenderer::~SceneRenderer() {
     for (MovingPart& p : parts) free(p.buffer);
   if (empty_vao_) glDeleteVertexArrays(1, &empty_vao_);
   if (photo_texture_) glDeleteTextures(1, &photo_texture_);
+  if (cloud_texture_) glDeleteTextures(1, &cloud_texture_);
   for (GLuint p : {sky_program_, lit_program_, line_program_, cloud_program_})
     if (p) glDeleteProgram(p);
 }
@@ -345,6 +360,20 @@ std::expected<void, Error> SceneRenderer::Build(const environment::Terrain& terr
       Link(kCloudVertex, header + kSkyColour + kCloudPatternGlsl + kCloudFragment, "cloud");
   if (!cloud) return std::unexpected(cloud.error());
   cloud_program_ = *cloud;
+  // The cloud pattern's tile (512 texels of 56 m over its 28.8 km), mipmapped: far off
+  // the deck averages instead of aliasing.
+  const std::vector<std::uint8_t> tile = CloudPatternTile(kCloudTileTexels);
+  glGenTextures(1, &cloud_texture_);
+  glBindTexture(GL_TEXTURE_2D, cloud_texture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, kCloudTileTexels, kCloudTileTexels, 0, GL_RED,
+               GL_UNSIGNED_BYTE, tile.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  glBindTexture(GL_TEXTURE_2D, 0);
   auto line = Link(kLineVertex, kLineFragment, "line");
   if (!line) return std::unexpected(line.error());
   line_program_ = *line;
@@ -626,11 +655,21 @@ void SceneRenderer::Draw(const SceneFrame& frame, int width, int height) {
                        view_projection.data());
     glUniform1f(glGetUniformLocation(cloud_program_, "radius"),
                 static_cast<float>(cam.far_m * 0.7));
+    // The pattern repeats every tile: the camera's place in it, in double, keeps the
+    // shader's float texture coordinates small.
     glUniform2f(glGetUniformLocation(cloud_program_, "camera_north_east"),
-                static_cast<float>(cam.position_ned_m.x()),
-                static_cast<float>(cam.position_ned_m.y()));
+                static_cast<float>(std::fmod(cam.position_ned_m.x(), kCloudTileM)),
+                static_cast<float>(std::fmod(cam.position_ned_m.y(), kCloudTileM)));
     glUniform1f(glGetUniformLocation(cloud_program_, "visibility"), air.visibility_m);
     glUniform1i(glGetUniformLocation(cloud_program_, "cloud_oktas"), deck.coverage_oktas);
+    glUniform1f(glGetUniformLocation(cloud_program_, "cloud_tile_m"),
+                static_cast<float>(kCloudTileM));
+    glUniform3f(glGetUniformLocation(cloud_program_, "deck_haze"), air.haze.x(), air.haze.y(),
+                air.haze.z());
+    glUniform1i(glGetUniformLocation(cloud_program_, "cloud_tile"), 1);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, cloud_texture_);
+    glActiveTexture(GL_TEXTURE0);
     glBindVertexArray(empty_vao_);
     for (const double plane_m : {deck.base_m, deck.tops_m}) {
       const bool seen = plane_m == deck.base_m ? altitude < deck.tops_m : altitude > deck.base_m;

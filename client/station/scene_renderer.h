@@ -111,6 +111,8 @@ class SceneRenderer {
   };
   std::map<std::string, std::vector<MovingPart>> moving_parts_;
   GLuint photo_texture_ = 0;
+  static constexpr int kCloudTileTexels = 512;
+  GLuint cloud_texture_ = 0;  // the cloud pattern's tile (cloud_deck.h)
   // The texture's extent: its first texel's corner (north, east) and 1 / its size (m).
   Eigen::Vector4f photo_area_ = Eigen::Vector4f::Zero();
 };

@@ -320,6 +320,17 @@ TEST(CloudDeck, TheCameraIsInCloudWhereTheDeckIsDrawn) {
       sum += InCloud(sct, math::Vec3(i * 173.0 - 17000.0, j * 191.0 + 3000.0, -1500.0));
   EXPECT_NEAR(sum / n, 3.0 / 8.0, 0.06);
   EXPECT_EQ(InCloud(CloudDeck{0, 1000.0, 2000.0}, math::Vec3(0.0, 0.0, -1500.0)), 0.0);
+  // The pattern repeats every tile, and the shaders' tile is the pattern (to its 8 bits),
+  // so the CPU's fog is where the GPU draws cloud.
+  for (const auto& [n, e] : {std::pair{123.0, -4567.0}, {-20000.0, 31000.0}, {7.5, 8.25}}) {
+    EXPECT_NEAR(CloudPattern(n + kCloudTileM, e), CloudPattern(n, e), 1e-9);
+    EXPECT_NEAR(CloudPattern(n, e - 3.0 * kCloudTileM), CloudPattern(n, e), 1e-9);
+  }
+  const std::vector<std::uint8_t> tile = CloudPatternTile(64);
+  const double texel = kCloudTileM / 64;
+  for (const auto& [r, c] : {std::pair{0, 0}, {5, 40}, {63, 17}, {31, 63}})
+    EXPECT_NEAR(tile[static_cast<std::size_t>(r) * 64 + c] / 255.0,
+                CloudPattern((r + 0.5) * texel, (c + 0.5) * texel), 0.5 / 255.0 + 1e-9);
 }
 
 TEST_F(RenderTest, TheElevatorMovesOnlyTheTail) {

@@ -118,6 +118,15 @@ target_sources(sortie_core PRIVATE
   aircraft/c172/c172_performance.cc)
 target_link_libraries(sortie_core PRIVATE sortie_c172_data)
 
+# Every other vehicle type brings its own build file, shared/aircraft/<type>/sources.cmake
+# (its data embedded, its sources and its vehicle adapter added to sortie_core), so a new
+# type needs no line here.
+file(GLOB sortie_vehicle_type_builds CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/aircraft/*/sources.cmake)
+foreach(build IN LISTS sortie_vehicle_type_builds)
+  include(${build})
+endforeach()
+
 add_subdirectory(wire)
 # Motion platforms: cueing and kinematics (shared/motion/README.md).
 add_subdirectory(motion)

@@ -16,6 +16,7 @@ constexpr double kMaxSamples = 64.0 * 1024 * 1024;
 
 using detail::Dataset;
 using detail::LastGdalMessage;
+using detail::OpenGeoRaster;
 using detail::QuietGdalErrors;
 using detail::Srs;
 using detail::Transform;
@@ -91,39 +92,18 @@ std::expected<HeightGrid, Error> LoadDemGrid(const std::filesystem::path& file,
     return fail("a " + std::to_string(n) + " x " + std::to_string(n) +
                 " grid is too large (at most 64 M samples): raise the spacing or lower the radius");
 
-  // GDAL's virtual file systems (/vsizip/, /vsicurl/, ...) are not on disk.
-  std::error_code ec;
-  if (name.rfind("/vsi", 0) != 0 && !std::filesystem::exists(file, ec)) return fail("no such file");
-
   const QuietGdalErrors quiet;
-  GDALAllRegister();
-  const Dataset ds(
-      GDALOpenEx(name.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
-  if (!ds) return fail("GDAL cannot read it as a raster (" + LastGdalMessage() + ")");
+  auto raster = OpenGeoRaster(name);  // GDAL's virtual file systems (/vsizip/, ...) too
+  if (!raster) return fail(raster.error());
+  const Dataset& ds = raster->dataset;
   if (GDALGetRasterCount(ds.get()) < 1) return fail("has no raster band");
   GDALRasterBandH band = GDALGetRasterBand(ds.get(), 1);
-  const int raster_width = GDALGetRasterXSize(ds.get()),
-            raster_height = GDALGetRasterYSize(ds.get());
+  const int raster_width = raster->width, raster_height = raster->height;
   if (raster_width < 2 || raster_height < 2) return fail("the raster is smaller than 2 x 2 pixels");
-
-  double gt[6], inverse[6];
-  if (GDALGetGeoTransform(ds.get(), gt) != CE_None)
-    return fail("has no geotransform (it is not georeferenced)");
-  if (!GDALInvGeoTransform(gt, inverse)) return fail("its geotransform cannot be inverted");
-  const OGRSpatialReferenceH dem_srs_raw = GDALGetSpatialRef(ds.get());
-  if (dem_srs_raw == nullptr)
-    return fail(
-        "has no coordinate reference system (give it one: gdal_edit.py -a_srs EPSG:<code>)");
-  // Geotransforms are in (easting or longitude, northing or latitude) order, whatever
-  // the CRS's own axis order: ask PROJ for that order on both sides.
-  const Srs dem_srs(OSRClone(dem_srs_raw));
-  OSRSetAxisMappingStrategy(dem_srs.get(), OAMS_TRADITIONAL_GIS_ORDER);
-  const Srs wgs84(OSRNewSpatialReference(nullptr));
-  if (OSRImportFromEPSG(wgs84.get(), 4326) != OGRERR_NONE)
-    return fail("cannot set up WGS84 (EPSG:4326): " + LastGdalMessage());
-  OSRSetAxisMappingStrategy(wgs84.get(), OAMS_TRADITIONAL_GIS_ORDER);
-  const Transform to_dem(OCTNewCoordinateTransformation(wgs84.get(), dem_srs.get()));
-  if (!to_dem) return fail("no transformation from WGS84 to its CRS (" + LastGdalMessage() + ")");
+  const double* gt = raster->geotransform;
+  const double* inverse = raster->inverse;
+  const Srs& dem_srs = raster->srs;
+  const Transform& to_dem = raster->from_wgs84;
   const char* crs_name = OSRGetName(dem_srs.get());
   const std::string crs = crs_name != nullptr ? crs_name : "its CRS";
 

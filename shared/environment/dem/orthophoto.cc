@@ -27,35 +27,17 @@ std::expected<Orthophoto, Error> LoadOrthophoto(const std::filesystem::path& fil
   const int n = std::clamp(static_cast<int>(2.0 * radius_m) + 1, 2, kMaxOrthophotoTexels);
   const double spacing = 2.0 * radius_m / (n - 1);
 
-  std::error_code ec;
-  if (name.rfind("/vsi", 0) != 0 && !std::filesystem::exists(file, ec)) return fail("no such file");
   const QuietGdalErrors quiet;
-  GDALAllRegister();
-  const Dataset ds(
-      GDALOpenEx(name.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
-  if (!ds) return fail("GDAL cannot read it as a raster (" + LastGdalMessage() + ")");
+  auto raster = OpenGeoRaster(name);
+  if (!raster) return fail(raster.error());
+  const Dataset& ds = raster->dataset;
   const int bands = GDALGetRasterCount(ds.get());
   if (bands != 1 && bands < 3)
     return fail("has " + std::to_string(bands) +
                 " bands (1, grey, or 3 and more, red, green and blue, expected)");
-  const int raster_width = GDALGetRasterXSize(ds.get()),
-            raster_height = GDALGetRasterYSize(ds.get());
-  double gt[6], inverse[6];
-  if (GDALGetGeoTransform(ds.get(), gt) != CE_None)
-    return fail("has no geotransform (it is not georeferenced)");
-  if (!GDALInvGeoTransform(gt, inverse)) return fail("its geotransform cannot be inverted");
-  const OGRSpatialReferenceH srs_raw = GDALGetSpatialRef(ds.get());
-  if (srs_raw == nullptr)
-    return fail(
-        "has no coordinate reference system (give it one: gdal_edit.py -a_srs EPSG:<code>)");
-  const Srs image_srs(OSRClone(srs_raw));
-  OSRSetAxisMappingStrategy(image_srs.get(), OAMS_TRADITIONAL_GIS_ORDER);
-  const Srs wgs84(OSRNewSpatialReference(nullptr));
-  if (OSRImportFromEPSG(wgs84.get(), 4326) != OGRERR_NONE)
-    return fail("cannot set up WGS84 (EPSG:4326): " + LastGdalMessage());
-  OSRSetAxisMappingStrategy(wgs84.get(), OAMS_TRADITIONAL_GIS_ORDER);
-  const Transform to_image(OCTNewCoordinateTransformation(wgs84.get(), image_srs.get()));
-  if (!to_image) return fail("no transformation from WGS84 to its CRS (" + LastGdalMessage() + ")");
+  const int raster_width = raster->width, raster_height = raster->height;
+  const double* inverse = raster->inverse;
+  const Transform& to_image = raster->from_wgs84;
 
   // The lattice's pixel coordinates (corner-based), exact every kLatticeStep texels.
   std::vector<int> nodes;

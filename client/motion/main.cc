@@ -4,8 +4,8 @@
 //
 // Signals: SIGINT or SIGTERM ease the platform to neutral and stop; SIGUSR1 is the
 // emergency stop (to neutral, latched), SIGUSR2 releases it.
-// Exit codes: 0 stopped as asked, 1 the output could not be opened, 2 bad usage or a bad
-// platform file.
+// Exit codes: 0 stopped as asked, 1 the output could not be opened or the loop failed, 2
+// bad usage or a bad platform file.
 #include <signal.h>
 #include <spdlog/spdlog.h>
 
@@ -105,6 +105,8 @@ int main(int argc, char** argv) {
           stats.arrival_to_written_us.Percentile(0.99));
     }
   }
+  // The loop ended without being asked: it failed (its log says why).
+  const bool failed = !loop.Running();
   loop.Shutdown();
   const auto stats = loop.Stats();
   spdlog::info(
@@ -113,5 +115,5 @@ int main(int argc, char** argv) {
       "p50 {:.0f} us p99 {:.0f} us",
       stats.updates, stats.frames_written, stats.write_failures, stats.scaled_back,
       stats.arrival_to_written_us.Percentile(0.5), stats.arrival_to_written_us.Percentile(0.99));
-  return 0;
+  return failed ? 1 : 0;
 }

@@ -3,7 +3,9 @@
 # the whole test suite twice: under AddressSanitizer and UBSan (dev preset), and
 # optimised with warnings as errors (check preset: the release preset's flags without
 # link-time optimisation, whose links of some thirty binaries would take the suite past
-# its 45-minute budget on two cores; release itself is what command 1 builds).
+# its 45-minute budget on two cores; release itself is what command 1 builds). The dev
+# preset keeps line tables only (-g1: sanitizer reports still name file and line) because
+# full debug information costs a quarter of its compile time.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"

@@ -145,4 +145,40 @@ std::expected<std::vector<double>, Error> ParseGrid(std::string_view file, std::
   return values;
 }
 
+std::expected<void, Error> ReadNamedValues(std::string_view file, std::string_view text, NamedValues& values,
+                                           std::size_t min_fields, std::string_view ignored_prefix) {
+  const auto at = [&](int line, const std::string& what) {
+    return std::unexpected(Error{std::string(file) + ":" + std::to_string(line) + ": " + what});
+  };
+  const std::vector<CsvLine> lines = SplitCsv(text);
+  if (lines.empty()) return at(1, "expected a header line, found an empty file");
+  const auto& header = lines.front().fields;
+  if (header.size() != 4 || header[0] != "name" || header[1] != "value" || header[2] != "unit" ||
+      header[3] != "source")
+    return at(lines.front().line_number, "expected header 'name,value,unit,source'");
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const CsvLine& line = lines[i];
+    if (line.fields.size() < min_fields)
+      return at(line.line_number, "expected at least " + std::to_string(min_fields) +
+                                      " fields (name, value, unit" + (min_fields > 3 ? ", source" : "") +
+                                      "), found " + std::to_string(line.fields.size()));
+    const std::string_view name = line.fields[0];
+    const auto slot = values.find(name);
+    if (slot == values.end() && !ignored_prefix.empty() && name.starts_with(ignored_prefix)) continue;
+    if (slot == values.end()) return at(line.line_number, "unknown name '" + std::string(name) + "'");
+    if (slot->second.seen) return at(line.line_number, "'" + std::string(name) + "' given twice");
+    const auto value = ParseNumber(line.fields[1]);
+    if (!value)
+      return at(line.line_number, "expected a finite number for '" + std::string(name) + "', found " + value.error());
+    if (line.fields[2] != slot->second.unit)
+      return at(line.line_number, "expected unit '" + std::string(slot->second.unit) + "' for '" +
+                                      std::string(name) + "', found '" + std::string(line.fields[2]) + "'");
+    if (slot->second.destination != nullptr) *slot->second.destination = *value;
+    slot->second.seen = true;
+  }
+  for (const auto& [name, slot] : values)
+    if (slot.destination != nullptr && !slot.seen) return at(lines.back().line_number + 1, "missing '" + name + "'");
+  return {};
+}
+
 }  // namespace sortie::tables

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <expected>
+#include <functional>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -25,6 +27,24 @@ std::vector<CsvLine> SplitCsv(std::string_view text);
 
 // Parses a whole field as a finite number, or says what it found.
 std::expected<double, std::string> ParseNumber(std::string_view field);
+
+// Where one named value of a "name,value,unit,source" file goes, and the unit it must be
+// given in. A null destination is a name the file may hold that the reader does not use.
+struct NamedValue {
+  double* destination = nullptr;
+  std::string_view unit;
+  bool seen = false;  // set by ReadNamedValues
+};
+using NamedValues = std::map<std::string, NamedValue, std::less<>>;
+
+// Reads a "name,value,unit,source" file (the source being the rest of the line) into
+// `values`. Rows need at least `min_fields` fields (3: the source may be left out; 4: it
+// may not). Names beginning with `ignored_prefix` (when not empty) that `values` does not
+// hold are skipped. Fails naming file and line: a wrong header, too few fields, an
+// unknown name, a name given twice, a value that is not a finite number, a wrong unit, or
+// a name with a destination missing from the file.
+std::expected<void, Error> ReadNamedValues(std::string_view file, std::string_view text, NamedValues& values,
+                                           std::size_t min_fields, std::string_view ignored_prefix = {});
 
 // The shape a table file must have: the header names the row variable (and, for 2-D
 // tables, the column variable as "row|column"), then the column breakpoints or the

@@ -28,11 +28,7 @@ std::unexpected<Error> At(std::string_view file, int line, const std::string& wh
 
 // --- coefficients.csv: "name,value,unit,source", the source being the rest of the line.
 
-struct Slot {
-  double* destination;  // null: a name the file may hold that the model does not use
-  std::string_view unit;
-  bool seen = false;
-};
+using Slot = tables::NamedValue;
 
 // Names in coefficients.csv the model does not read, each for a stated reason. A name
 // that is neither used nor listed here fails the load (a misspelt name must not be
@@ -107,7 +103,7 @@ std::expected<void, Error> ReadCoefficients(std::string_view file, std::string_v
   auto& e = d.engine;
   auto& p = d.propeller;
   auto& gear = d.gear;
-  std::map<std::string, Slot, std::less<>> slots = {
+  tables::NamedValues slots = {
       {"wing_area_ft2", {&g.wing_area_ft2, "ft2"}},
       {"wing_span_ft", {&g.wing_span_ft, "ft"}},
       {"mac_ft", {&g.chord_ft, "ft"}},
@@ -181,40 +177,9 @@ std::expected<void, Error> ReadCoefficients(std::string_view file, std::string_v
   for (const auto& [name, unit] : kUnusedNames)
     slots.emplace(std::string(name), Slot{nullptr, unit});
 
-  const std::vector<tables::CsvLine> lines = tables::SplitCsv(text);
-  if (lines.empty()) return At(file, 1, "expected a header line, found an empty file");
-  const auto& header = lines.front().fields;
-  if (header.size() != 4 || header[0] != "name" || header[1] != "value" || header[2] != "unit" ||
-      header[3] != "source")
-    return At(file, lines.front().line_number, "expected header 'name,value,unit,source'");
-  for (size_t i = 1; i < lines.size(); ++i) {
-    const tables::CsvLine& line = lines[i];
-    if (line.fields.size() < 3)
-      return At(file, line.line_number,
-                "expected at least 3 fields (name, value, unit), found " +
-                    std::to_string(line.fields.size()));
-    const std::string_view name = line.fields[0];
-    const auto slot = slots.find(name);
-    if (slot == slots.end() && name.starts_with("xcheck.")) continue;
-    if (slot == slots.end())
-      return At(file, line.line_number, "unknown name '" + std::string(name) + "'");
-    if (slot->second.seen)
-      return At(file, line.line_number, "'" + std::string(name) + "' given twice");
-    const auto value = tables::ParseNumber(line.fields[1]);
-    if (!value)
-      return At(file, line.line_number,
-                "expected a finite number for '" + std::string(name) + "', found " + value.error());
-    if (line.fields[2] != slot->second.unit)
-      return At(file, line.line_number,
-                "expected unit '" + std::string(slot->second.unit) + "' for '" + std::string(name) +
-                    "', found '" + std::string(line.fields[2]) + "'");
-    if (slot->second.destination != nullptr) *slot->second.destination = *value;
-    slot->second.seen = true;
-  }
-  for (const auto& [name, slot] : slots)
-    if (slot.destination != nullptr && !slot.seen)
-      return At(file, lines.back().line_number + 1, "missing '" + name + "'");
-  return {};
+  // Cross-check rows ("xcheck.*": other variants' figures, kept for comparison) are not
+  // the model's.
+  return tables::ReadNamedValues(file, text, slots, 3, "xcheck.");
 }
 
 // --- structure_points.csv: "name,x_in,y_in,z_in,source".

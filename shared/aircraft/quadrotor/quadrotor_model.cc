@@ -16,10 +16,6 @@ namespace {
 constexpr std::string_view kParametersFile = "parameters.csv";
 constexpr std::string_view kFileNames[] = {kParametersFile};
 
-std::unexpected<Error> At(std::string_view file, int line, const std::string& what) {
-  return std::unexpected(Error{std::string(file) + ":" + std::to_string(line) + ": " + what});
-}
-
 // --- Choices the data do not make (README.md gives the reasons).
 
 // The skids: four contact points 10 cm below the c.g., 0.20 m apart fore and aft and
@@ -58,12 +54,7 @@ std::expected<QuadrotorData, Error> LoadQuadrotorData(const TextSource& source) 
   auto text = source(file);
   if (!text) return std::unexpected(text.error().WithContext(std::string(file)));
   QuadrotorData d;
-  struct Slot {
-    double* destination;
-    std::string_view unit;
-    bool seen = false;
-  };
-  std::map<std::string, Slot, std::less<>> slots = {
+  tables::NamedValues slots = {
       {"iris.mass_base_link", {&d.mass_base_link_kg, "kg"}},
       {"iris.mass_other_links", {&d.mass_other_links_kg, "kg"}},
       {"iris.Ixx", {&d.ixx_kg_m2, "kg*m2"}},
@@ -89,37 +80,7 @@ std::expected<QuadrotorData, Error> LoadQuadrotorData(const TextSource& source) 
       {"iris.hover_rotor_speed", {&d.xcheck_hover_rotor_speed_radps, "rad/s"}},
       {"iris.thrust_to_weight", {&d.xcheck_thrust_to_weight, "-"}},
   };
-  const std::vector<tables::CsvLine> lines = tables::SplitCsv(*text);
-  if (lines.empty()) return At(file, 1, "expected a header line, found an empty file");
-  const auto& header = lines.front().fields;
-  if (header.size() != 4 || header[0] != "name" || header[1] != "value" || header[2] != "unit" ||
-      header[3] != "source")
-    return At(file, lines.front().line_number, "expected header 'name,value,unit,source'");
-  for (size_t i = 1; i < lines.size(); ++i) {
-    const tables::CsvLine& line = lines[i];
-    if (line.fields.size() < 4)
-      return At(file, line.line_number,
-                "expected name, value, unit and source, found " +
-                    std::to_string(line.fields.size()) + " fields");
-    const std::string_view name = line.fields[0];
-    const auto slot = slots.find(name);
-    if (slot == slots.end())
-      return At(file, line.line_number, "unknown name '" + std::string(name) + "'");
-    if (slot->second.seen)
-      return At(file, line.line_number, "'" + std::string(name) + "' given twice");
-    const auto value = tables::ParseNumber(line.fields[1]);
-    if (!value)
-      return At(file, line.line_number,
-                "expected a finite number for '" + std::string(name) + "', found " + value.error());
-    if (line.fields[2] != slot->second.unit)
-      return At(file, line.line_number,
-                "expected unit '" + std::string(slot->second.unit) + "' for '" + std::string(name) +
-                    "', found '" + std::string(line.fields[2]) + "'");
-    *slot->second.destination = *value;
-    slot->second.seen = true;
-  }
-  for (const auto& [name, slot] : slots)
-    if (!slot.seen) return At(file, lines.back().line_number + 1, "missing '" + name + "'");
+  if (auto read = tables::ReadNamedValues(file, *text, slots, 4); !read) return std::unexpected(read.error());
 
   const auto positive = [&](std::string_view name, double value) -> std::expected<void, Error> {
     if (value > 0.0) return {};

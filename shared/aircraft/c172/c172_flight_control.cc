@@ -185,7 +185,7 @@ std::expected<void, Fault> TickC172(const C172Model& model, const C172Demand& de
                                     const environment::Environment& environment, C172State& state) {
   if (auto ok = CheckDemand(demand); !ok) return ok;
   if (auto ok = ValidateC172State(model, state); !ok) return ok;
-  if (auto ok = ValidateC172Environment(environment); !ok) return ok;
+  if (auto ok = environment::ValidateEnvironment(environment); !ok) return ok;
   constexpr double dt = dynamics::kStepSeconds;
   const C172Ground ground = SampleC172Ground(model, state.body, *environment.terrain);
 

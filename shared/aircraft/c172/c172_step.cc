@@ -18,8 +18,6 @@ double Clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi
 
 // A propeller faster than this is not an overspeeding engine but a numerical fault.
 constexpr double kMaxPropellerSpeedFactor = 2.5;
-// A wind beyond this (about 195 kt) is not weather but a fault.
-constexpr double kMaxWindMps = 100.0;
 
 std::expected<void, Fault> CheckFinite(const C172State& s) {
   const dynamics::RigidBodyState& b = s.body;
@@ -271,22 +269,12 @@ std::expected<void, Fault> ValidateC172State(const C172Model& model, const C172S
   return {};
 }
 
-std::expected<void, Fault> ValidateC172Environment(const environment::Environment& env) {
-  if (env.terrain == nullptr) return std::unexpected(Fault{"environment.terrain", "is null"});
-  if (!AllFinite(env.wind_ned_mps))
-    return std::unexpected(Fault{"environment.wind_ned_mps", "is not finite"});
-  if (env.wind_ned_mps.norm() > kMaxWindMps)
-    return std::unexpected(
-        Fault{"environment.wind_ned_mps", "is beyond 100 m/s", env.wind_ned_mps.norm()});
-  return {};
-}
-
 std::expected<void, Fault> StepC172(const C172Model& model, const C172Controls& controls,
                                     const environment::Environment& env, double dt_s,
                                     C172State& state) {
   if (auto ok = ValidateC172Controls(model, controls); !ok) return ok;
   if (auto ok = ValidateC172State(model, state); !ok) return ok;
-  if (auto ok = ValidateC172Environment(env); !ok) return ok;
+  if (auto ok = environment::ValidateEnvironment(env); !ok) return ok;
   const C172Ground ground = SampleC172Ground(model, state.body, *env.terrain);
   return StepC172OnGround(model, controls, ground, env.wind_ned_mps, dt_s, state);
 }

@@ -128,8 +128,6 @@ std::expected<void, Fault> ValidateC172Controls(const C172Model& model,
 // lever within their ranges. Fails naming the first offending field.
 std::expected<void, Fault> ValidateC172State(const C172Model& model, const C172State& state);
 
-// The environment a tick may run in: a terrain, and a finite wind below 100 m/s.
-std::expected<void, Fault> ValidateC172Environment(const environment::Environment& environment);
 
 // Advances `state` by one RK4 step of `dt_s` with `controls` held constant, in
 // `environment` (terrain sampled once at the step's start). Inputs are validated

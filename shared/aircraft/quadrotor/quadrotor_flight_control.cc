@@ -157,7 +157,7 @@ std::expected<void, Fault> TickQuadrotor(const QuadrotorModel& model, const Quad
                                          QuadrotorState& state) {
   if (auto ok = CheckDemand(demand); !ok) return ok;
   if (auto ok = ValidateQuadrotorState(model, state); !ok) return ok;
-  if (auto ok = ValidateQuadrotorEnvironment(environment); !ok) return ok;
+  if (auto ok = environment::ValidateEnvironment(environment); !ok) return ok;
   constexpr double dt = dynamics::kStepSeconds;
   const QuadrotorGround ground = SampleQuadrotorGround(model, state.body, *environment.terrain);
   const bool on_ground = QuadrotorOnGround(model, state.body, ground);

@@ -16,8 +16,6 @@ double Clamp1(double x) { return x < -1.0 ? -1.0 : (x > 1.0 ? 1.0 : x); }
 
 // A rotor faster than this is not a motor at its limit but a numerical fault.
 constexpr double kMaxRotorSpeedFactor = 1.5;
-// A wind beyond this (about 195 kt) is not weather but a fault.
-constexpr double kMaxWindMps = 100.0;
 
 constexpr std::string_view kRotorFields[kRotorCount] = {
     "state.front_right_rotor_radps", "state.back_left_rotor_radps", "state.front_left_rotor_radps",
@@ -207,16 +205,6 @@ std::expected<void, Fault> ValidateQuadrotorState(const QuadrotorModel& model,
         s.rotor_speed_radps[i] > kMaxRotorSpeedFactor * model.max_rotor_speed_radps)
       return std::unexpected(
           Fault{kRotorFields[i], "is outside its range", s.rotor_speed_radps[i]});
-  return {};
-}
-
-std::expected<void, Fault> ValidateQuadrotorEnvironment(const environment::Environment& env) {
-  if (env.terrain == nullptr) return std::unexpected(Fault{"environment.terrain", "is null"});
-  if (!AllFinite(env.wind_ned_mps))
-    return std::unexpected(Fault{"environment.wind_ned_mps", "is not finite"});
-  if (env.wind_ned_mps.norm() > kMaxWindMps)
-    return std::unexpected(
-        Fault{"environment.wind_ned_mps", "is beyond 100 m/s", env.wind_ned_mps.norm()});
   return {};
 }
 

@@ -112,9 +112,6 @@ QuadrotorEvaluation EvaluateQuadrotor(const QuadrotorModel& model, const Quadrot
 // field.
 std::expected<void, Fault> ValidateQuadrotorState(const QuadrotorModel& model,
                                                   const QuadrotorState& state);
-// A terrain, and a finite wind below 100 m/s.
-std::expected<void, Fault> ValidateQuadrotorEnvironment(
-    const environment::Environment& environment);
 
 // One RK4 step of `dt_s` from `state` into `next` (a copy, stepped) with the rotor
 // commands held, on the sampled ground. A c.g. under the terrain or a result that is
